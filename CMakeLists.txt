@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(dockplan VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release is the default: every figure this project quotes comes from an optimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(DOCKPLAN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(DOCKPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(DockplanDependencies)
+include(DockplanTargets)
+
+add_subdirectory(solver)
+add_subdirectory(planner)
+add_subdirectory(idl)
+add_subdirectory(transport)
+add_subdirectory(hardware)
+add_subdirectory(apps)
+
+if(DOCKPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DOCKPLAN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

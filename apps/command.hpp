@@ -1,0 +1,19 @@
+#pragma once
+// One `dockplan` subcommand: its CLI11 parser and what runs when it was chosen.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace dockplan::apps {
+
+/// A subcommand registered on the top-level app. run() returns the process exit code; it may
+/// throw, and main() turns the exception into a one-line error and exit code 1.
+struct Command {
+  CLI::App* parser = nullptr;
+  std::function<int()> run;
+};
+
+Command add_model_command(CLI::App& app);
+
+}  // namespace dockplan::apps

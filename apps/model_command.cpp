@@ -1,0 +1,110 @@
+// dockplan model: what a URDF chain is: joints, axes, limits, reach, TCP pose at zero.
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/reach.hpp"
+
+namespace dockplan::apps {
+namespace {
+
+struct ModelArgs {
+  std::string urdf;
+  std::string root;
+  std::string tip;
+  bool json = false;
+};
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// A limit for JSON: a number, or null for the open ends of a continuous joint.
+nlohmann::json limit(double value) { return std::isfinite(value) ? nlohmann::json(value) : nullptr; }
+
+nlohmann::json to_json(const solver::KinematicChain& chain, double reach_m,
+                       const Eigen::Isometry3d& X_RT) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (const solver::Joint& j : chain.joints()) {
+    joints.push_back({{"name", j.name},
+                      {"type", solver::to_string(j.type)},
+                      {"axis", vec(j.axis)},
+                      {"lower", limit(j.limits.lower)},
+                      {"upper", limit(j.limits.upper)},
+                      {"velocity", j.limits.velocity},
+                      {"acceleration", j.limits.acceleration}});
+  }
+  const Eigen::Quaterniond quaternion(X_RT.linear());
+  const Eigen::Vector3d rpy = X_RT.linear().eulerAngles(2, 1, 0).reverse();
+  return {{"model", chain.model_name()},
+          {"root", chain.root_link()},
+          {"tip", chain.tip_link()},
+          {"dof", chain.dof()},
+          {"joints", joints},
+          {"reach_m", reach_m},
+          {"tcp_at_zero",
+           {{"position_m", vec(X_RT.translation())},
+            {"rpy_rad", vec(rpy)},
+            {"quaternion_xyzw", {quaternion.x(), quaternion.y(), quaternion.z(), quaternion.w()}}}}};
+}
+
+std::string fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+void print_text(const solver::KinematicChain& chain, const std::string& urdf, double reach_m,
+                const Eigen::Isometry3d& X_RT) {
+  std::printf("model %s (%s): chain %s -> %s, %d joints\n", chain.model_name().c_str(),
+              urdf.c_str(), chain.root_link().c_str(), chain.tip_link().c_str(), chain.dof());
+  std::printf("  %-12s %-10s %-16s %10s %10s %10s %10s\n", "joint", "type", "axis", "lower",
+              "upper", "velocity", "accel");
+  for (const solver::Joint& j : chain.joints()) {
+    const std::string axis = "(" + fixed(j.axis.x(), 2) + " " + fixed(j.axis.y(), 2) + " " +
+                             fixed(j.axis.z(), 2) + ")";
+    std::printf("  %-12s %-10s %-16s %10s %10s %10s %10s\n", j.name.c_str(),
+                std::string(solver::to_string(j.type)).c_str(), axis.c_str(),
+                fixed(j.limits.lower, 3).c_str(), fixed(j.limits.upper, 3).c_str(),
+                fixed(j.limits.velocity, 3).c_str(), fixed(j.limits.acceleration, 3).c_str());
+  }
+  std::printf("  units: rad, rad/s, rad/s^2 (m, m/s, m/s^2 for prismatic joints)\n");
+  std::printf("reach: %.3f m (largest distance from the %s axis to the TCP)\n", reach_m,
+              chain.joint(0).name.c_str());
+  const Eigen::Vector3d p = X_RT.translation();
+  const Eigen::Vector3d rpy = X_RT.linear().eulerAngles(2, 1, 0).reverse() * 180.0 / std::numbers::pi;
+  std::printf("TCP at q = 0: position (%.4f, %.4f, %.4f) m, rpy (%.2f, %.2f, %.2f) deg\n", p.x(),
+              p.y(), p.z(), rpy.x(), rpy.y(), rpy.z());
+}
+
+}  // namespace
+
+Command add_model_command(CLI::App& app) {
+  auto args = std::make_shared<ModelArgs>();
+  CLI::App* sub = app.add_subcommand("model", "Show a URDF chain: joints, limits, reach, TCP at zero");
+  sub->add_option("MODEL", args->urdf, "URDF file (limits file beside it: <stem>.joint_limits.yaml)")
+      ->required();
+  sub->add_option("--root", args->root, "Root link (default: the URDF's root link)");
+  sub->add_option("--tip", args->tip, "Tip link (default: the only leaf below the root)");
+  sub->add_flag("--json", args->json, "Print JSON instead of text");
+  return {sub, [args]() {
+            const auto chain = solver::KinematicChain::FromUrdfFile(
+                args->urdf, {.root_link = args->root, .tip_link = args->tip, .joint_limits_yaml = {}});
+            const double reach_m = solver::reach(chain);
+            const Eigen::Isometry3d X_RT = chain.X_RT(solver::JointVector::Zero(chain.dof()));
+            if (args->json) {
+              std::cout << to_json(chain, reach_m, X_RT).dump(2) << "\n";
+            } else {
+              print_text(chain, args->urdf, reach_m, X_RT);
+            }
+            return 0;
+          }};
+}
+
+}  // namespace dockplan::apps

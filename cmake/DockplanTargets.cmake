@@ -1,0 +1,44 @@
+# Compile options for the project's own targets: warnings on, and fatal.
+function(dockplan_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion -Werror)
+endfunction()
+
+# dockplan_module(NAME [SOURCES ...] DEPENDS ... PRIVATE_DEPENDS ...): the library of one module,
+# with its public headers under <module>/include/dockplan/<module>/ and its sources: every
+# <module>/src/*.cpp, plus any generated SOURCES.
+function(dockplan_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  file(GLOB module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  add_library(dockplan_${name} ${module_sources} ${ARG_SOURCES})
+  add_library(dockplan::${name} ALIAS dockplan_${name})
+  target_include_directories(dockplan_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(dockplan_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+  dockplan_warnings(dockplan_${name})
+endfunction()
+
+# dockplan_test(NAME SOURCES ... DEPENDS ... [LABELS ...]): one GoogleTest executable, registered
+# with CTest test by test.
+function(dockplan_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE DOCKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  dockplan_warnings(${name})
+  include(GoogleTest)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# dockplan_benchmark(NAME SOURCES ... DEPENDS ...): a Google Benchmark program, and a CTest smoke
+# test that runs each benchmark once, briefly, so they keep working (it measures nothing).
+function(dockplan_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE DOCKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  dockplan_warnings(${name})
+  if(DOCKPLAN_BUILD_TESTS)
+    add_test(NAME ${name}.smoke COMMAND ${name} --benchmark_min_time=0.001)
+    set_tests_properties(${name}.smoke PROPERTIES LABELS "benchmark-smoke")
+  endif()
+endfunction()

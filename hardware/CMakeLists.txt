@@ -1,0 +1,1 @@
+# hardware: added by its issue.

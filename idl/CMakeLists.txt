@@ -1,0 +1,1 @@
+# idl: added by its issue.

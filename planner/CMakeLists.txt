@@ -1,0 +1,1 @@
+# planner: added by its issue.

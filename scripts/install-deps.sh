@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages dockplan builds and tests with. Idempotent: when every package is
+# already installed it touches nothing (no apt-get at all). Run as root (or with sudo available).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libceres-dev coinor-libipopt-dev
+  liburdfdom-dev liburdfdom-headers-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev liborocos-kdl-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  iproute2 util-linux
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,8 @@
+# solver: kinematics, docking-pose IK, clearance, time-optimal joint motion, planar geometry.
+# Never includes a DDS header.
+dockplan_module(solver
+  DEPENDS
+    Eigen3::Eigen
+  PRIVATE_DEPENDS
+    PkgConfig::URDFDOM
+    yaml-cpp)

@@ -1,0 +1,1 @@
+# transport: added by its issue.
