@@ -37,12 +37,13 @@ void validate_joint(const Joint& j) {
 
 KinematicChain::KinematicChain(std::string model_name, std::string root_link,
                                std::string tip_link, std::vector<Joint> joints,
-                               const Eigen::Isometry3d& X_LT)
+                               const Eigen::Isometry3d& X_LT, std::vector<ChainLink> links)
     : model_name_(std::move(model_name)),
       root_link_(std::move(root_link)),
       tip_link_(std::move(tip_link)),
       joints_(std::move(joints)),
-      X_LT_(X_LT) {
+      X_LT_(X_LT),
+      links_(std::move(links)) {
   if (joints_.empty()) throw std::invalid_argument("chain has no movable joint");
   if (joints_.size() > static_cast<std::size_t>(kMaxDof)) {
     throw std::invalid_argument("chain has " + std::to_string(joints_.size()) +
@@ -54,6 +55,43 @@ KinematicChain::KinematicChain(std::string model_name, std::string root_link,
   }
   if (!X_LT_.matrix().allFinite()) throw std::invalid_argument("tip transform is not finite");
   tip_rotates_ = !is_identity_rotation(X_LT_);
+  for (const ChainLink& link : links_) {
+    if (link.joint < -1 || link.joint >= dof()) {
+      throw std::invalid_argument("link '" + link.name + "' rides on joint " +
+                                  std::to_string(link.joint) + ", outside the chain");
+    }
+  }
+}
+
+const ChainLink* KinematicChain::find_link(const std::string& name) const {
+  for (const ChainLink& link : links_) {
+    if (link.name == name) return &link;
+  }
+  return nullptr;
+}
+
+Eigen::Isometry3d KinematicChain::X_R_fixed(const std::string& name) const {
+  const ChainLink* link = find_link(name);
+  if (link == nullptr) throw std::invalid_argument("link '" + name + "' is not on the chain");
+  if (link->joint != -1) {
+    throw std::invalid_argument("link '" + name + "' moves with joint '" +
+                                joint(link->joint).name + "', it is not fixed to the root");
+  }
+  return link->X_JL;
+}
+
+void KinematicChain::joint_frames(const double* q, Eigen::Isometry3d* X_RJ) const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const Joint& j = joints_[i];
+    X = X * j.X_PJ;
+    if (j.is_prismatic()) {
+      X.translation() += X.linear() * (j.axis * q[i]);
+    } else {
+      X.linear() = X.linear() * internal::axis_rotation(j.axis, q[i]);
+    }
+    X_RJ[i] = X;
+  }
 }
 
 namespace {

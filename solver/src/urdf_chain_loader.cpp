@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -78,16 +79,21 @@ class ChainBuilder {
     load_yaml_limits();
 
     std::vector<Joint> joints;
+    std::vector<ChainLink> links{{root, -1, Eigen::Isometry3d::Identity()}};
     Eigen::Isometry3d X_pending = Eigen::Isometry3d::Identity();  // fixed joints since the last one
     for (const urdf::JointConstSharedPtr& uj : path) {
       X_pending = X_pending * to_isometry(uj->parent_to_joint_origin_transform);
-      if (uj->type == urdf::Joint::FIXED) continue;
-      joints.push_back(make_joint(*uj, X_pending));
-      X_pending = Eigen::Isometry3d::Identity();
+      if (uj->type != urdf::Joint::FIXED) {
+        joints.push_back(make_joint(*uj, X_pending));
+        X_pending = Eigen::Isometry3d::Identity();
+      }
+      links.push_back({uj->child_link_name, static_cast<int>(joints.size()) - 1, X_pending});
     }
     if (joints.empty()) fail("chain " + root + " -> " + tip + " has no movable joint");
+    add_fixed_branches(&links);
     try {
-      return KinematicChain(model_->getName(), root, tip, std::move(joints), X_pending);
+      return KinematicChain(model_->getName(), root, tip, std::move(joints), X_pending,
+                            std::move(links));
     } catch (const std::invalid_argument& e) {
       fail(e.what());
     }
@@ -146,6 +152,25 @@ class ChainBuilder {
     }
     if (reversed.empty()) fail("tip link '" + tip + "' is the root link");
     return {reversed.rbegin(), reversed.rend()};
+  }
+
+  // Links hanging off the chain by fixed joints only ride along with their chain link.
+  void add_fixed_branches(std::vector<ChainLink>* links) const {
+    std::set<std::string> on_chain;
+    for (const ChainLink& link : *links) on_chain.insert(link.name);
+    std::vector<ChainLink> stack(links->begin(), links->end());
+    while (!stack.empty()) {
+      const ChainLink parent = stack.back();
+      stack.pop_back();
+      for (const auto& child : model_->getLink(parent.name)->child_joints) {
+        if (child->type != urdf::Joint::FIXED || on_chain.count(child->child_link_name)) continue;
+        const ChainLink link{child->child_link_name, parent.joint,
+                             parent.X_JL * to_isometry(child->parent_to_joint_origin_transform)};
+        on_chain.insert(link.name);
+        links->push_back(link);
+        stack.push_back(link);
+      }
+    }
   }
 
   void load_yaml_limits() {

@@ -31,6 +31,15 @@ struct TipPose {
   Eigen::Matrix<Scalar, 3, 1> p_RT;
 };
 
+/// A link that moves with the chain: it rides rigidly on the child frame of movable joint `joint`
+/// (-1: on the root link), at pose X_JL in that frame. Includes the chain's links and every link
+/// attached to one of them by fixed joints only (sensors, tool flanges).
+struct ChainLink {
+  std::string name;
+  int joint = -1;
+  Eigen::Isometry3d X_JL = Eigen::Isometry3d::Identity();
+};
+
 /// What to load from a URDF. Empty names pick the defaults documented at each field.
 struct ChainOptions {
   /// Root link of the chain. Default "": the URDF's root link.
@@ -56,7 +65,8 @@ class KinematicChain {
   /// Builds a chain from already-validated parts; throws std::invalid_argument when an invariant
   /// of the class comment does not hold. X_LT is the pose of the tip in the last joint's frame.
   KinematicChain(std::string model_name, std::string root_link, std::string tip_link,
-                 std::vector<Joint> joints, const Eigen::Isometry3d& X_LT);
+                 std::vector<Joint> joints, const Eigen::Isometry3d& X_LT,
+                 std::vector<ChainLink> links = {});
 
   int dof() const { return static_cast<int>(joints_.size()); }
   const std::vector<Joint>& joints() const { return joints_; }
@@ -66,6 +76,18 @@ class KinematicChain {
   const std::string& tip_link() const { return tip_link_; }
   /// Pose of the tip in the frame of the last movable joint.
   const Eigen::Isometry3d& X_LT() const { return X_LT_; }
+
+  /// Links that move with the chain (see ChainLink), root first, in chain order.
+  const std::vector<ChainLink>& links() const { return links_; }
+  /// The link called name, or nullptr.
+  const ChainLink* find_link(const std::string& name) const;
+  /// Pose in the root of a link fixed to the root (ChainLink::joint == -1), e.g. the DS reference
+  /// link base_link. Throws std::invalid_argument when the link is unknown or moves with q.
+  Eigen::Isometry3d X_R_fixed(const std::string& link) const;
+
+  /// X_RJ[i]: pose in the root of joint i's child frame (after its motion) at q; X_RJ points at
+  /// dof() transforms. A link's pose is X_RJ[link.joint] * link.X_JL. No allocation.
+  void joint_frames(const double* q, Eigen::Isometry3d* X_RJ) const;
 
   /// Lower and upper position limits and velocity / acceleration limits as vectors.
   JointVector lower_limits() const;
@@ -99,6 +121,7 @@ class KinematicChain {
   std::vector<bool> rotates_;
   Eigen::Isometry3d X_LT_;
   bool tip_rotates_ = false;
+  std::vector<ChainLink> links_;
 };
 
 namespace internal {
