@@ -1,0 +1,83 @@
+#pragma once
+// Docking-pose IK: joint configurations at which the TCP frame equals the AUV's grasp frame
+// somewhere along an approach path (DESIGN.md "Words").
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dockplan/solver/approach_geometry.hpp"
+#include "dockplan/solver/kinematic_chain.hpp"
+
+namespace dockplan::solver {
+
+class ClearanceModel;
+
+/// Which rotations of the grasp frame a docking pose must match.
+enum class OrientationMode {
+  kFull,  ///< all three: TCP frame = R_DG(roll)
+  kAxis,  ///< TCP x antiparallel to the travel direction d; roll about it free
+};
+
+/// One docking pose of a path.
+struct DockingPose {
+  JointVector q;             ///< joint positions, rad (m)
+  double s_m = 0.0;          ///< along-path parameter of the grasp point, m
+  double residual = 0.0;     ///< norm of the docking-condition residual (m and rad mixed)
+  double clearance_m = 0.0;  ///< smallest checked distance (+inf when clearance is not checked)
+};
+
+/// Why a path has no docking pose, where known.
+enum class NoPoseReason { kNone, kOutOfReach, kJointLimits, kCollision, kNotFound };
+std::string_view to_string(NoPoseReason reason);
+
+/// Settings of DockingPoseSolver; defaults in brackets.
+struct DockingPoseOptions {
+  OrientationMode mode = OrientationMode::kFull;  ///< [kFull]
+  double roll_rad = 0.0;      ///< vehicle roll φ about its x axis, rad [0]
+  double clearance_m = 0.02;  ///< least distance arm–DS and arm–arm, m [0.02]; used only when a
+                              ///< ClearanceModel is given
+  double tolerance = 1e-9;    ///< largest accepted residual norm [1e-9]
+};
+
+/// All docking poses of a path and, when there are none, why.
+struct PathPoses {
+  std::vector<DockingPose> poses;
+  NoPoseReason reason = NoPoseReason::kNone;
+};
+
+/// Solves docking-pose IK for one chain. Thread-safe: const methods may run concurrently.
+class DockingPoseSolver {
+ public:
+  /// clearance may be null (no collision checking). chain and clearance must outlive the solver.
+  DockingPoseSolver(const KinematicChain& chain, const ClearanceModel* clearance,
+                    const DockingPoseOptions& options);
+
+  /// Fast path: Levenberg–Marquardt (Ceres TinySolver) from seed, then verify(); nothing when it
+  /// does not converge to a verified pose.
+  std::optional<DockingPose> solve_fast(const ApproachPath& path, const JointVector& seed) const;
+  /// Constrained path: Ipopt with limits as bounds and clearance as inequalities, from seed.
+  std::optional<DockingPose> solve_constrained(const ApproachPath& path,
+                                               const JointVector& seed) const;
+  /// Every distinct docking pose: deterministic seeds plus warm_starts, fast then constrained,
+  /// de-duplicated in joint space.
+  PathPoses solve_all(const ApproachPath& path, std::span<const JointVector> warm_starts = {}) const;
+  /// Poses reachable from the given seeds only (continuation over a grid): cheaper than
+  /// solve_all, finds only the branches the seeds lead to.
+  std::vector<DockingPose> solve_from(const ApproachPath& path,
+                                      std::span<const JointVector> seeds) const;
+
+  /// Residual, limits and clearance of q at its best s on path; true when it is a docking pose.
+  bool verify(const ApproachPath& path, const JointVector& q, DockingPose* pose) const;
+
+  const KinematicChain& chain() const { return chain_; }
+  const DockingPoseOptions& options() const { return options_; }
+
+ private:
+  const KinematicChain& chain_;
+  const ClearanceModel* clearance_;
+  DockingPoseOptions options_;
+};
+
+}  // namespace dockplan::solver
