@@ -1,5 +1,6 @@
 // dockplan model: what a URDF chain is: joints, axes, limits, reach, TCP pose at zero.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -22,7 +23,14 @@ struct ModelArgs {
   bool json = false;
 };
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+// +0.0 turns a negative zero (from eulerAngles, products with -1) into a plain zero for people.
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x() + 0.0, v.y() + 0.0, v.z() + 0.0}; }
+
+// Roll, pitch, yaw (rad) of a rotation R = Rz(yaw) Ry(pitch) Rx(roll), as URDF's rpy.
+Eigen::Vector3d rpy_of(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return {std::atan2(R(2, 1), R(2, 2)) + 0.0, pitch + 0.0, std::atan2(R(1, 0), R(0, 0)) + 0.0};
+}
 
 // A limit for JSON: a number, or null for the open ends of a continuous joint.
 nlohmann::json limit(double value) { return std::isfinite(value) ? nlohmann::json(value) : nullptr; }
@@ -40,7 +48,7 @@ nlohmann::json to_json(const solver::KinematicChain& chain, double reach_m,
                       {"acceleration", j.limits.acceleration}});
   }
   const Eigen::Quaterniond quaternion(X_RT.linear());
-  const Eigen::Vector3d rpy = X_RT.linear().eulerAngles(2, 1, 0).reverse();
+  const Eigen::Vector3d rpy = rpy_of(X_RT.linear());
   return {{"model", chain.model_name()},
           {"root", chain.root_link()},
           {"tip", chain.tip_link()},
@@ -78,7 +86,7 @@ void print_text(const solver::KinematicChain& chain, const std::string& urdf, do
   std::printf("reach: %.3f m (largest distance from the %s axis to the TCP)\n", reach_m,
               chain.joint(0).name.c_str());
   const Eigen::Vector3d p = X_RT.translation();
-  const Eigen::Vector3d rpy = X_RT.linear().eulerAngles(2, 1, 0).reverse() * 180.0 / std::numbers::pi;
+  const Eigen::Vector3d rpy = rpy_of(X_RT.linear()) * (180.0 / std::numbers::pi);
   std::printf("TCP at q = 0: position (%.4f, %.4f, %.4f) m, rpy (%.2f, %.2f, %.2f) deg\n", p.x(),
               p.y(), p.z(), rpy.x(), rpy.y(), rpy.z());
 }

@@ -5,4 +5,5 @@ dockplan_module(solver
     Eigen3::Eigen
   PRIVATE_DEPENDS
     PkgConfig::URDFDOM
+    dockplan::ipopt
     yaml-cpp)

@@ -51,7 +51,19 @@ KinematicChain::KinematicChain(std::string model_name, std::string root_link,
   }
   for (const Joint& j : joints_) {
     validate_joint(j);
-    rotates_.push_back(!is_identity_rotation(j.X_PJ));
+    Segment g;
+    g.R_PJ = j.X_PJ.linear();
+    g.p_PJ = j.X_PJ.translation();
+    g.axis = j.axis;
+    g.rotates = !is_identity_rotation(j.X_PJ);
+    g.prismatic = j.is_prismatic();
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(j.axis[k]) - 1.0) == 0.0) {
+        g.principal = k;
+        g.sign = j.axis[k] > 0 ? 1.0 : -1.0;
+      }
+    }
+    segments_.push_back(g);
   }
   if (!X_LT_.matrix().allFinite()) throw std::invalid_argument("tip transform is not finite");
   tip_rotates_ = !is_identity_rotation(X_LT_);
@@ -88,7 +100,9 @@ void KinematicChain::joint_frames(const double* q, Eigen::Isometry3d* X_RJ) cons
     if (j.is_prismatic()) {
       X.translation() += X.linear() * (j.axis * q[i]);
     } else {
-      X.linear() = X.linear() * internal::axis_rotation(j.axis, q[i]);
+      Eigen::Matrix3d R = X.linear();
+      rotate(segments_[i], q[i], &R);
+      X.linear() = R;
     }
     X_RJ[i] = X;
   }
@@ -140,6 +154,15 @@ Eigen::Isometry3d KinematicChain::X_RT(const Eigen::Ref<const Eigen::VectorXd>& 
   return X;
 }
 
+void KinematicChain::rotate(const Segment& g, double angle, Eigen::Matrix3d* R) {
+  if (g.principal >= 0) {
+    internal::rotate_about_principal(*R, g.principal, std::cos(g.sign * angle),
+                                     std::sin(g.sign * angle));
+  } else {
+    *R = *R * internal::axis_rotation(g.axis, angle);
+  }
+}
+
 void KinematicChain::jacobian(const double* q, Jacobian* J) const {
   // Same walk as tip_pose(), remembering each joint's axis and origin in the root frame.
   Eigen::Matrix<double, 3, kMaxDof> axes;
@@ -149,14 +172,14 @@ void KinematicChain::jacobian(const double* q, Jacobian* J) const {
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     const Joint& j = joints_[i];
     p += R * j.X_PJ.translation();
-    if (rotates_[i]) R = R * j.X_PJ.linear();
+    if (segments_[i].rotates) R = R * j.X_PJ.linear();
     const Eigen::Index c = static_cast<Eigen::Index>(i);
     axes.col(c) = R * j.axis;
     origins.col(c) = p;
     if (j.is_prismatic()) {
       p += axes.col(c) * q[i];
     } else {
-      R = R * internal::axis_rotation(j.axis, q[i]);
+      rotate(segments_[i], q[i], &R);
     }
   }
   p += R * X_LT_.translation();

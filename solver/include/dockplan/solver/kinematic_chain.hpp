@@ -117,8 +117,21 @@ class KinematicChain {
   std::string root_link_;
   std::string tip_link_;
   std::vector<Joint> joints_;
-  // Per joint: whether X_PJ rotates at all (all-zero rpy is the common case and skips a product).
-  std::vector<bool> rotates_;
+  // What tip_pose() needs of each joint, laid out for the hot loop: the fixed offset, whether it
+  // rotates at all (all-zero rpy is the common case and skips a product), and the axis class
+  // (a principal axis rotates two columns instead of a full 3x3 product).
+  struct Segment {
+    Eigen::Matrix3d R_PJ;
+    Eigen::Vector3d p_PJ;
+    Eigen::Vector3d axis;
+    bool rotates = false;
+    bool prismatic = false;
+    int principal = -1;  // 0, 1, 2 for ±x, ±y, ±z; -1 for a general axis
+    double sign = 1.0;   // -1 when the axis is a negative principal axis
+  };
+  std::vector<Segment> segments_;
+  // R <- R * rotation of a revolute segment by angle.
+  static void rotate(const Segment& g, double angle, Eigen::Matrix3d* R);
   Eigen::Isometry3d X_LT_;
   bool tip_rotates_ = false;
   std::vector<ChainLink> links_;
@@ -142,18 +155,36 @@ Eigen::Matrix<Scalar, 3, 3> axis_rotation(const Eigen::Vector3d& axis, const Sca
 }
 }  // namespace internal
 
+// R <- R * Rot(axis_k, angle) for a principal axis k, as two column updates.
+namespace internal {
+template <typename Scalar>
+void rotate_about_principal(Eigen::Matrix<Scalar, 3, 3>& R, int k, const Scalar& c,
+                            const Scalar& s) {
+  const int a = (k + 1) % 3;
+  const int b = (k + 2) % 3;
+  const Eigen::Matrix<Scalar, 3, 1> col_a = R.col(a);
+  R.col(a) = c * col_a + s * R.col(b);
+  R.col(b) = c * R.col(b) - s * col_a;
+}
+}  // namespace internal
+
 template <typename Scalar>
 TipPose<Scalar> KinematicChain::tip_pose(const Scalar* q) const {
+  using std::cos;
+  using std::sin;
   Eigen::Matrix<Scalar, 3, 3> R = Eigen::Matrix<Scalar, 3, 3>::Identity();
   Eigen::Matrix<Scalar, 3, 1> p = Eigen::Matrix<Scalar, 3, 1>::Zero();
-  for (std::size_t i = 0; i < joints_.size(); ++i) {
-    const Joint& j = joints_[i];
-    p += R * j.X_PJ.translation().cast<Scalar>();
-    if (rotates_[i]) R = (R * j.X_PJ.linear().cast<Scalar>()).eval();
-    if (j.is_prismatic()) {
-      p += R * (j.axis.cast<Scalar>() * q[i]);
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const Segment& g = segments_[i];
+    p += R * g.p_PJ.cast<Scalar>();
+    if (g.rotates) R = (R * g.R_PJ.cast<Scalar>()).eval();
+    if (g.prismatic) {
+      p += R * (g.axis.cast<Scalar>() * q[i]);
+    } else if (g.principal >= 0) {
+      const Scalar angle = g.sign * q[i];
+      internal::rotate_about_principal(R, g.principal, Scalar(cos(angle)), Scalar(sin(angle)));
     } else {
-      R = (R * internal::axis_rotation(j.axis, q[i])).eval();
+      R = (R * internal::axis_rotation(g.axis, q[i])).eval();
     }
   }
   p += R * X_LT_.translation().cast<Scalar>();

@@ -1,0 +1,1 @@
+dockplan_benchmark(kinematics_bench SOURCES kinematics_bench.cpp DEPENDS dockplan::solver Ceres::ceres)
