@@ -1,0 +1,205 @@
+#include "dockplan/planner/study.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace dockplan::planner {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+// Reads one study file, keeping the origin (file name) for every message.
+class StudyReader {
+ public:
+  explicit StudyReader(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw StudyError(origin_ + ": " + key + ": " + what);
+  }
+  template <typename T>
+  [[noreturn]] void fail_value(const std::string& key, const T& value, const std::string& why) const {
+    std::ostringstream message;
+    message << key << " = " << value;
+    throw StudyError(origin_ + ": " + message.str() + ": " + why);
+  }
+
+  void check_keys(const YAML::Node& map, const std::string& prefix,
+                  const std::set<std::string>& known) const {
+    if (!map.IsMap()) fail(prefix.empty() ? "<top level>" : prefix, "must be a mapping");
+    for (const auto& entry : map) {
+      const std::string key = entry.first.as<std::string>();
+      if (!known.contains(key)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        fail(join(prefix, key), "unknown key (known: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& prefix, const std::string& key) {
+    return prefix.empty() ? key : prefix + "." + key;
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    if (!node || !node.IsScalar()) fail(key, "missing or not a number");
+    double value = 0.0;
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail_value(key, node.Scalar(), "not a number");
+    }
+    if (!std::isfinite(value)) fail_value(key, node.Scalar(), "must be finite");
+    return value;
+  }
+  double number_or(const YAML::Node& node, const std::string& key, double fallback) const {
+    return node ? number(node, key) : fallback;
+  }
+  bool boolean_or(const YAML::Node& node, const std::string& key, bool fallback) const {
+    if (!node) return fallback;
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail_value(key, node.IsScalar() ? node.Scalar() : "<non-scalar>", "must be true or false");
+    }
+  }
+  std::string text_or(const YAML::Node& node, const std::string& key, std::string fallback) const {
+    if (!node) return fallback;
+    if (!node.IsScalar()) fail(key, "must be a string");
+    return node.Scalar();
+  }
+
+  // A list of angles, or {from, to, step}: from, from + step, ... up to to (inclusive).
+  std::vector<double> angles(const YAML::Node& node, const std::string& key) const {
+    if (!node) fail(key, "missing");
+    std::vector<double> values;
+    if (node.IsSequence()) {
+      for (std::size_t k = 0; k < node.size(); ++k) {
+        values.push_back(number(node[k], key + "[" + std::to_string(k) + "]"));
+      }
+    } else if (node.IsMap()) {
+      check_keys(node, key, {"from", "to", "step"});
+      const double from = number(node["from"], key + ".from");
+      const double to = number(node["to"], key + ".to");
+      const double step = number(node["step"], key + ".step");
+      if (!(step > 0.0)) fail_value(key + ".step", step, "must be > 0");
+      if (to < from) fail_value(key + ".to", to, "must be >= " + key + ".from");
+      const double count = (to - from) / step;
+      const long steps = std::lround(std::floor(count + 1e-9));
+      if (steps > 10000) fail_value(key + ".step", step, "gives more than 10000 values");
+      for (long k = 0; k <= steps; ++k) values.push_back(from + step * static_cast<double>(k));
+    } else {
+      fail(key, "must be a list of numbers or {from, to, step}");
+    }
+    if (values.empty()) fail(key, "must give at least one value");
+    return values;
+  }
+
+  PathGrid grid(const YAML::Node& node) const {
+    if (!node) fail("grid", "missing");
+    check_keys(node, "grid", {"extent_m", "step_m"});
+    PathGrid grid;
+    grid.extent_m = number(node["extent_m"], "grid.extent_m");
+    grid.step_m = number(node["step_m"], "grid.step_m");
+    if (!(grid.extent_m > 0.0)) fail_value("grid.extent_m", grid.extent_m, "must be > 0");
+    if (!(grid.step_m > 0.0)) fail_value("grid.step_m", grid.step_m, "must be > 0");
+    const double intervals = 2.0 * grid.extent_m / grid.step_m;
+    const double whole = std::round(intervals);
+    if (std::abs(intervals - whole) > 1e-6 * std::max(1.0, whole)) {
+      fail_value("grid.step_m", grid.step_m, "must divide 2 * grid.extent_m into whole steps");
+    }
+    if (whole > 2000.0) fail_value("grid.step_m", grid.step_m, "gives more than 2001 paths a side");
+    grid.n = static_cast<int>(whole) + 1;
+    return grid;
+  }
+
+ private:
+  std::string origin_;
+};
+
+solver::OrientationMode parse_mode(const StudyReader& reader, const std::string& text) {
+  if (text == "full") return solver::OrientationMode::kFull;
+  if (text == "axis") return solver::OrientationMode::kAxis;
+  reader.fail_value("orientation_mode", text, "must be full or axis");
+}
+
+BranchPolicy parse_policy(const StudyReader& reader, const std::string& text) {
+  if (text == "best") return BranchPolicy::kBest;
+  if (text == "continuity") return BranchPolicy::kContinuity;
+  reader.fail_value("branch_policy", text, "must be best or continuity");
+}
+
+}  // namespace
+
+std::string_view to_string(BranchPolicy policy) {
+  return policy == BranchPolicy::kBest ? "best" : "continuity";
+}
+
+Study parse_study(const std::string& yaml_text, const std::string& origin) {
+  const StudyReader reader(origin);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw StudyError(origin + ": malformed YAML: " + e.what());
+  }
+  reader.check_keys(root, "",
+                    {"name", "directions", "grid", "d_th_m", "v_th_mps", "orientation_mode",
+                     "collision_checking", "clearance_m", "vehicle_roll_deg", "branch_policy",
+                     "acceleration_aware", "reference_link"});
+  Study study;
+  study.name = reader.text_or(root["name"], "name", "");
+
+  const YAML::Node directions = root["directions"];
+  if (!directions) reader.fail("directions", "missing");
+  reader.check_keys(directions, "directions", {"heading_deg", "pitch_deg"});
+  const auto headings = reader.angles(directions["heading_deg"], "directions.heading_deg");
+  const auto pitches = reader.angles(directions["pitch_deg"], "directions.pitch_deg");
+  for (double h : headings) {
+    if (std::abs(h) > 360.0) reader.fail_value("directions.heading_deg", h, "must be within [-360, 360]");
+  }
+  for (double p : pitches) {
+    if (!(std::abs(p) < 90.0)) reader.fail_value("directions.pitch_deg", p, "must be within (-90, 90)");
+  }
+  for (double h : headings) {
+    for (double p : pitches) study.directions.push_back({h, p});
+  }
+
+  study.grid = reader.grid(root["grid"]);
+  study.d_th_m = reader.number(root["d_th_m"], "d_th_m");
+  if (!(study.d_th_m > study.grid.step_m)) {
+    reader.fail_value("d_th_m", study.d_th_m,
+                      "must be above grid.step_m = " + std::to_string(study.grid.step_m) +
+                          " (else no path has a neighbour)");
+  }
+  study.v_th_mps = reader.number(root["v_th_mps"], "v_th_mps");
+  if (study.v_th_mps < 0.0) reader.fail_value("v_th_mps", study.v_th_mps, "must be >= 0");
+  study.mode = parse_mode(reader, reader.text_or(root["orientation_mode"], "orientation_mode", "full"));
+  study.collision_checking = reader.boolean_or(root["collision_checking"], "collision_checking", false);
+  study.clearance_m = reader.number_or(root["clearance_m"], "clearance_m", 0.02);
+  if (study.clearance_m < 0.0) reader.fail_value("clearance_m", study.clearance_m, "must be >= 0");
+  const double roll_deg = reader.number_or(root["vehicle_roll_deg"], "vehicle_roll_deg", 0.0);
+  if (std::abs(roll_deg) > 180.0) reader.fail_value("vehicle_roll_deg", roll_deg, "must be within [-180, 180]");
+  study.vehicle_roll_rad = roll_deg * kDegree;
+  study.branch_policy = parse_policy(reader, reader.text_or(root["branch_policy"], "branch_policy", "best"));
+  study.acceleration_aware = reader.boolean_or(root["acceleration_aware"], "acceleration_aware", false);
+  study.reference_link = reader.text_or(root["reference_link"], "reference_link", "base_link");
+  if (study.reference_link.empty()) reader.fail("reference_link", "must not be empty");
+  return study;
+}
+
+Study load_study(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StudyError(path.string() + ": cannot open study file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  Study study = parse_study(text.str(), path.string());
+  if (study.name.empty()) study.name = path.stem().string();
+  return study;
+}
+
+}  // namespace dockplan::planner

@@ -1,0 +1,8 @@
+dockplan_test(planner_unit_test
+  SOURCES
+    study_test.cpp
+    dockability_metric_test.cpp
+    approach_region_test.cpp
+    optimal_approach_path_test.cpp
+  DEPENDS dockplan::planner
+  LABELS unit)
