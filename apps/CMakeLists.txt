@@ -7,5 +7,8 @@ foreach(module solver planner transport hardware)
     target_link_libraries(dockplan PRIVATE dockplan::${module})
   endif()
 endforeach()
+# Default model and studies are looked up in the source tree's models/ unless DOCKPLAN_MODELS_DIR
+# (environment) names another folder.
+target_compile_definitions(dockplan PRIVATE DOCKPLAN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 dockplan_warnings(dockplan)
 install(TARGETS dockplan RUNTIME DESTINATION bin)
