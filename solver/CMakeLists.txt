@@ -6,4 +6,6 @@ dockplan_module(solver
   PRIVATE_DEPENDS
     PkgConfig::URDFDOM
     dockplan::ipopt
+    fcl
+    tinyxml2::tinyxml2
     yaml-cpp)
