@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -72,16 +73,19 @@ void BM_MinClearance(benchmark::State& state) {
 }
 BENCHMARK(BM_MinClearance)->ArgName("clear_only")->Arg(0)->Arg(1);
 
+// Arg: exact_below in mm (0: every pair exact; 70: clearance 0.02 m + 0.05 m margin).
 void BM_PairDistances(benchmark::State& state) {
   const auto& qs = configurations(true);
+  const double exact_below =
+      state.range(0) == 0 ? std::numeric_limits<double>::infinity() : 1e-3 * double(state.range(0));
   std::size_t k = 0;
   std::vector<PairDistance> out;
   for (auto _ : state) {
-    model().pair_distances(qs[k++ % qs.size()].data(), &out);
+    model().pair_distances(qs[k++ % qs.size()].data(), &out, exact_below);
     benchmark::DoNotOptimize(out.data());
   }
 }
-BENCHMARK(BM_PairDistances);
+BENCHMARK(BM_PairDistances)->ArgName("exact_below_mm")->Arg(0)->Arg(70);
 
 void BM_DistanceGradient(benchmark::State& state) {
   const auto& qs = configurations(true);

@@ -88,6 +88,7 @@ double inner_distance(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
 
 void set_points(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, double d,
                 PairDistance* out) {
+  out->bound_only = false;
   out->distance_m = d;
   out->p_a_R = p_a;
   out->p_b_R = p_b;
@@ -116,6 +117,7 @@ void penetration(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, const C
   const fcl::CollisionRequestd request(1, true);
   fcl::CollisionResultd result;
   fcl::collide(a.geometry.get(), X_RCa, b.geometry.get(), X_RCb, request, result);
+  out->bound_only = false;
   if (!result.isCollision()) {
     const Eigen::Vector3d mid = 0.5 * (X_RCa.translation() + X_RCb.translation());
     out->distance_m = 0.0;
@@ -258,10 +260,23 @@ double ClearanceModel::min_clearance(const double* q, ClearancePair* which) cons
   return best.distance_m;
 }
 
-void ClearanceModel::pair_distances(const double* q, std::vector<PairDistance>* out) const {
+void ClearanceModel::pair_distances(const double* q, std::vector<PairDistance>* out,
+                                    double exact_below_m) const {
+  if (std::isnan(exact_below_m)) throw std::invalid_argument("clearance: exact_below_m is NaN");
   const Query query(*data_, q);
   out->resize(query.pair_count());
-  for (std::size_t i = 0; i < query.pair_count(); ++i) query.distance(i, query.bound(i), &(*out)[i]);
+  for (std::size_t i = 0; i < query.pair_count(); ++i) {
+    const CapsuleBound bound = query.bound(i);
+    PairDistance& d = (*out)[i];
+    if (!bound.exact && bound.distance >= exact_below_m) {
+      d.pair = static_cast<int>(i);
+      d.depth_estimated = false;
+      set_points(bound.p_a, bound.p_b, bound.distance, &d);
+      d.bound_only = true;
+      continue;
+    }
+    query.distance(i, bound, &d);
+  }
 }
 
 bool ClearanceModel::is_clear(const double* q, double clearance_m) const {

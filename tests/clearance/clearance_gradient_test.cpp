@@ -91,6 +91,39 @@ TEST(ClearanceGradient, PenetrationGradientPointsOutOfTheDs) {
   }
 }
 
+TEST(ClearanceGradient, FarPairsMayReportTheirCapsuleBoundWithItsGradient) {
+  // With exact_below_m, pairs whose capsules are at least that far apart report the capsule
+  // distance: a lower bound of the exact distance, and distance_gradient() differentiates it.
+  const auto& m = reference_clearance();
+  std::vector<PairDistance> exact, bounded, plus, minus;
+  double grad[kMaxDof];
+  int bounds = 0;
+  for (const JointVector& q : random_configurations(200, 23)) {
+    m.pair_distances(q.data(), &exact);
+    m.pair_distances(q.data(), &bounded, 0.1);
+    for (std::size_t k = 0; k < exact.size(); ++k) {
+      if (!bounded[k].bound_only) {
+        EXPECT_EQ(bounded[k].distance_m, exact[k].distance_m);
+        continue;
+      }
+      ++bounds;
+      EXPECT_GE(bounded[k].distance_m, 0.1);
+      EXPECT_LE(bounded[k].distance_m, exact[k].distance_m + 1e-12);
+      m.distance_gradient(q.data(), bounded[k], grad);
+      for (Eigen::Index i = 0; i < q.size(); ++i) {
+        JointVector qp = q, qm = q;
+        qp[i] += 1e-6;
+        qm[i] -= 1e-6;
+        m.pair_distances(qp.data(), &plus, 0.0);
+        m.pair_distances(qm.data(), &minus, 0.0);
+        if (!plus[k].bound_only || !minus[k].bound_only) continue;
+        EXPECT_NEAR(grad[i], (plus[k].distance_m - minus[k].distance_m) / 2e-6, 1e-6);
+      }
+    }
+  }
+  EXPECT_GT(bounds, 100);
+}
+
 TEST(ClearanceGradient, RejectsAPairNotOfTheModel) {
   const std::vector<double> q(5, 0.0);
   double grad[kMaxDof];

@@ -44,6 +44,9 @@ struct PairDistance {
   /// True when FCL's signed distance failed on this penetrating pair and distance_m is minus the
   /// penetration depth of a collision query instead (sign right, magnitude an estimate).
   bool depth_estimated = false;
+  /// True when distance_m is the distance of the bodies' bounding capsules, a lower bound (only
+  /// from pair_distances() with a finite exact_below_m, for pairs at least that far apart).
+  bool bound_only = false;
 };
 
 /// The closest pair reported by ClearanceModel::min_clearance().
@@ -95,8 +98,14 @@ class ClearanceModel {
 
   /// Every checked pair's signed distance and witness points at q (dof() values), in pairs() order,
   /// into *out (resized to pairs().size(); no allocation once it has that capacity). For the IK's
-  /// inequality constraints distance_m >= clearance. Throws std::invalid_argument for non-finite q.
-  void pair_distances(const double* q, std::vector<PairDistance>* out) const;
+  /// inequality constraints distance_m >= clearance. exact_below_m, m, default +inf (all exact):
+  /// a pair whose bounding capsules are at least that far apart reports the capsule distance
+  /// instead (PairDistance::bound_only; a lower bound of its distance, with its own witness points
+  /// and exact gradient) and skips GJK, which costs about 7 µs a pair; pass a value well above the
+  /// clearance (e.g. clearance + 0.05 m) when only the pairs that may become active matter.
+  /// Throws std::invalid_argument for non-finite q or a NaN exact_below_m.
+  void pair_distances(const double* q, std::vector<PairDistance>* out,
+                      double exact_below_m = std::numeric_limits<double>::infinity()) const;
 
   /// Exact first derivative of d.distance_m with respect to q at q (dof() values): grad[i] =
   /// n̂ᵀ(J_a(p_a) − J_b(p_b)) column i, with the point Jacobians of the witness points on their
