@@ -35,6 +35,13 @@ struct CollisionBody {
   Eigen::Matrix3d R_CK = Eigen::Matrix3d::Identity();
   fcl::Capsuled outer{1.0, 0.0};  ///< contains the body
   fcl::Capsuled inner{1.0, 0.0};  ///< contained in the body
+  /// A cylinder's second pair of capsules, tighter near its flat ends (where the first pair leaves
+  /// a gap of one radius each way): outer_end (radius sqrt(r² + e²), length L − 2e, e = min(r, L/2))
+  /// reaches only 0.41 e past an end face; inner_thin (radius e/4, length L − e/2) reaches to e/8
+  /// of it.
+  bool has_end_capsules = false;
+  fcl::Capsuled outer_end{1.0, 0.0};
+  fcl::Capsuled inner_thin{1.0, 0.0};
   CapsuleFit fit = CapsuleFit::kNever;
   double side_half_length = 0.0;  ///< for kSide: half the cylinder's length, m
 };

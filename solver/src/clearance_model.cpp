@@ -78,12 +78,38 @@ CapsuleBound outer_bound(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
   return bound;
 }
 
-double inner_distance(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
-                      const CollisionBody& b, const Eigen::Isometry3d& X_RKb) {
+double capsule_distance(const fcl::Capsuled& a, const Eigen::Isometry3d& X_RKa,
+                        const fcl::Capsuled& b, const Eigen::Isometry3d& X_RKb) {
   double d = 0.0;
   Eigen::Vector3d p_a, p_b;
-  fcl::detail::capsuleCapsuleDistance(a.inner, X_RKa, b.inner, X_RKb, &d, &p_a, &p_b);
+  fcl::detail::capsuleCapsuleDistance(a, X_RKa, b, X_RKb, &d, &p_a, &p_b);
   return d;
+}
+
+enum class Verdict { kClear, kTooClose, kUnknown };
+
+// Whether a pair whose outer capsules are closer than clearance is clear, from capsules alone:
+// any pair of capsules containing the bodies bounds their distance from below, any pair contained
+// in them from above.
+Verdict capsule_verdict(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
+                        const CollisionBody& b, const Eigen::Isometry3d& X_RKb, double clearance) {
+  if (capsule_distance(a.inner, X_RKa, b.inner, X_RKb) < clearance) return Verdict::kTooClose;
+  if (!a.has_end_capsules && !b.has_end_capsules) return Verdict::kUnknown;
+  const fcl::Capsuled& a_out = a.has_end_capsules ? a.outer_end : a.outer;
+  const fcl::Capsuled& b_out = b.has_end_capsules ? b.outer_end : b.outer;
+  if (capsule_distance(a_out, X_RKa, b_out, X_RKb) >= clearance ||
+      (a.has_end_capsules && capsule_distance(a.outer_end, X_RKa, b.outer, X_RKb) >= clearance) ||
+      (b.has_end_capsules && capsule_distance(a.outer, X_RKa, b.outer_end, X_RKb) >= clearance)) {
+    return Verdict::kClear;
+  }
+  const fcl::Capsuled& a_in = a.has_end_capsules ? a.inner_thin : a.inner;
+  const fcl::Capsuled& b_in = b.has_end_capsules ? b.inner_thin : b.inner;
+  if (capsule_distance(a_in, X_RKa, b_in, X_RKb) < clearance ||
+      (a.has_end_capsules && capsule_distance(a.inner_thin, X_RKa, b.inner, X_RKb) < clearance) ||
+      (b.has_end_capsules && capsule_distance(a.inner, X_RKa, b.inner_thin, X_RKb) < clearance)) {
+    return Verdict::kTooClose;
+  }
+  return Verdict::kUnknown;
 }
 
 void set_points(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, double d,
@@ -191,9 +217,9 @@ class Query {
     return outer_bound(body(p.a), s_.X_RK[idx(p.a)], body(p.b), s_.X_RK[idx(p.b)]);
   }
 
-  double inner(std::size_t pair) const {
+  Verdict verdict(std::size_t pair, double clearance) const {
     const PairBodies& p = data_.pair_bodies[pair];
-    return inner_distance(body(p.a), s_.X_RK[idx(p.a)], body(p.b), s_.X_RK[idx(p.b)]);
+    return capsule_verdict(body(p.a), s_.X_RK[idx(p.a)], body(p.b), s_.X_RK[idx(p.b)], clearance);
   }
 
   void exact(std::size_t pair, PairDistance* out,
@@ -290,8 +316,10 @@ bool ClearanceModel::is_clear(const double* q, double clearance_m) const {
   for (std::size_t i = 0; i < query.pair_count(); ++i) {
     const CapsuleBound bound = query.bound(i);
     if (bound.distance >= clearance_m) continue;
-    if (bound.exact || query.inner(i) < clearance_m) return false;
-    s.pending.push_back(static_cast<int>(i));
+    if (bound.exact) return false;
+    const Verdict verdict = query.verdict(i, clearance_m);
+    if (verdict == Verdict::kTooClose) return false;
+    if (verdict == Verdict::kUnknown) s.pending.push_back(static_cast<int>(i));
   }
   PairDistance d;
   for (const int i : s.pending) {

@@ -109,6 +109,9 @@ class ClearanceBuilder {
         body.outer = fcl::Capsuled(cyl.radius, cyl.length);
         const double r_in = std::min(cyl.radius, 0.5 * cyl.length);
         body.inner = fcl::Capsuled(r_in, cyl.length - 2.0 * r_in);
+        body.has_end_capsules = true;
+        body.outer_end = fcl::Capsuled(std::hypot(cyl.radius, r_in), cyl.length - 2.0 * r_in);
+        body.inner_thin = fcl::Capsuled(0.25 * r_in, cyl.length - 0.5 * r_in);
         body.fit = CapsuleFit::kSide;
         body.side_half_length = 0.5 * cyl.length;
         break;

@@ -126,13 +126,13 @@ TEST(ClearanceModel, IsClearAgreesWithMinClearance) {
   int decided = 0;
   for (const JointVector& q : random_configurations(3000, 11)) {
     const double d = m.min_clearance(q.data());
-    for (const double c : {0.0, 0.02, 0.1}) {
+    for (const double c : {0.0, 0.02, 0.05, 0.1, 0.2}) {
       if (std::abs(d - c) < 1e-7) continue;  // within GJK's tolerance of the threshold
       EXPECT_EQ(m.is_clear(q.data(), c), d >= c) << "min clearance " << d << " vs " << c;
       ++decided;
     }
   }
-  EXPECT_GT(decided, 8900);
+  EXPECT_GT(decided, 14900);
 }
 
 TEST(ClearanceModel, MinClearanceIsTheSmallestPairDistance) {
