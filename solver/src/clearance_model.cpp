@@ -88,6 +88,23 @@ double capsule_distance(const fcl::Capsuled& a, const Eigen::Isometry3d& X_RKa,
 
 enum class Verdict { kClear, kTooClose, kUnknown };
 
+// The best lower bound of a pair's distance from the capsules that contain the bodies, given the
+// outer capsules' distance.
+double end_capsule_bound(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
+                         const CollisionBody& b, const Eigen::Isometry3d& X_RKb, double outer) {
+  double lower = outer;
+  if (a.has_end_capsules) {
+    lower = std::max(lower, capsule_distance(a.outer_end, X_RKa, b.outer, X_RKb));
+  }
+  if (b.has_end_capsules) {
+    lower = std::max(lower, capsule_distance(a.outer, X_RKa, b.outer_end, X_RKb));
+  }
+  if (a.has_end_capsules && b.has_end_capsules) {
+    lower = std::max(lower, capsule_distance(a.outer_end, X_RKa, b.outer_end, X_RKb));
+  }
+  return lower;
+}
+
 // Whether a pair whose outer capsules are closer than clearance is clear, from capsules alone:
 // any pair of capsules containing the bodies bounds their distance from below, any pair contained
 // in them from above.
@@ -217,6 +234,11 @@ class Query {
     return outer_bound(body(p.a), s_.X_RK[idx(p.a)], body(p.b), s_.X_RK[idx(p.b)]);
   }
 
+  double lower_bound(std::size_t pair, double outer) const {
+    const PairBodies& p = data_.pair_bodies[pair];
+    return end_capsule_bound(body(p.a), s_.X_RK[idx(p.a)], body(p.b), s_.X_RK[idx(p.b)], outer);
+  }
+
   Verdict verdict(std::size_t pair, double clearance) const {
     const PairBodies& p = data_.pair_bodies[pair];
     return capsule_verdict(body(p.a), s_.X_RK[idx(p.a)], body(p.b), s_.X_RK[idx(p.b)], clearance);
@@ -262,6 +284,7 @@ double ClearanceModel::min_clearance(const double* q, ClearancePair* which) cons
     if (s.bounds[i].exact) {
       if (s.bounds[i].distance < best.distance_m) query.distance(i, s.bounds[i], &best);
     } else {
+      s.bounds[i].distance = query.lower_bound(i, s.bounds[i].distance);
       s.pending.push_back(static_cast<int>(i));
     }
   }
