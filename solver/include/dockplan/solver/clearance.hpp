@@ -64,9 +64,11 @@ struct AllowedCollision {
 };
 
 /// Collision geometry of a chain (URDF `<collision>` cylinders, boxes, spheres) with the pairs to
-/// check. Immutable after Load(); every query is const, allocation-free on its fast path and safe
-/// to run concurrently from any number of threads (no shared mutable FCL state). Cheap to copy
-/// (shares the immutable data).
+/// check. Immutable after Load(); every query is const and safe to run concurrently from any number
+/// of threads (per-call FCL requests, thread_local scratch, no shared mutable state). Cheap to copy
+/// (shares the immutable data). Pairs settled by bounding capsules (FCL's closed-form capsule
+/// distance) allocate nothing; a pair that needs FCL's GJK (~7 µs) or EPA (penetration, ~50 µs)
+/// allocates inside FCL 0.7, which builds its libccd shapes on the heap.
 ///
 /// Checked pairs: every arm link (one that moves with q) against every static body (the root link,
 /// the DS body, and links fixed to it), and arm link against arm link unless they are adjacent
