@@ -15,5 +15,7 @@ struct Command {
 };
 
 Command add_model_command(CLI::App& app);
+Command add_motion_command(CLI::App& app);
+Command add_motion_bench_command(CLI::App& app);
 
 }  // namespace dockplan::apps

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
 
   std::vector<dockplan::apps::Command> commands{
       dockplan::apps::add_model_command(app),
+      dockplan::apps::add_motion_command(app),
+      dockplan::apps::add_motion_bench_command(app),
   };
 
   try {

@@ -114,7 +114,8 @@ void SynchronizedProfile::sample(double t, double* q, double* v, double* a) cons
 }
 
 MotionResult synchronized_profile(const MotionLimits& limits, const MotionInput& input,
-                                  SynchronizedProfile* profile, std::string* message) {
+                                  SynchronizedProfile* profile, std::string* message,
+                                  double min_duration_s) {
   if (validate(limits, input, message) != MotionResult::kOk) return MotionResult::kInvalidInput;
   if (input.vf.size() != 0 && !input.vf.isZero()) {
     if (message != nullptr) *message = "vf: the analytic profile ends at rest; vf must be zero";
@@ -133,11 +134,11 @@ MotionResult synchronized_profile(const MotionLimits& limits, const MotionInput&
       profile->limiting_joint_ = i;
     }
   }
+  const double duration = std::max(profile->duration_, min_duration_s);
   for (int i = 0; i < n; ++i) {
     JointProfile& joint = profile->joints_[static_cast<std::size_t>(i)];
     if (!stretched_joint_profile(input.q0[i], moving ? input.v0[i] : 0.0, input.qf[i],
-                                 limits.velocity[i], limits.acceleration[i], profile->duration_,
-                                 &joint)) {
+                                 limits.velocity[i], limits.acceleration[i], duration, &joint)) {
       // Cannot happen for validated input (every T >= the minimum time is reachable); say so
       // rather than return a profile that misses its target.
       if (message != nullptr) {
@@ -147,6 +148,7 @@ MotionResult synchronized_profile(const MotionLimits& limits, const MotionInput&
       return MotionResult::kInvalidInput;
     }
   }
+  profile->duration_ = duration;
   return MotionResult::kOk;
 }
 

@@ -51,7 +51,7 @@ class SynchronizedProfile {
 
  private:
   friend MotionResult synchronized_profile(const MotionLimits&, const MotionInput&,
-                                           SynchronizedProfile*, std::string*);
+                                           SynchronizedProfile*, std::string*, double);
   int dof_ = 0;
   int limiting_joint_ = 0;
   double duration_ = 0.0;
@@ -59,9 +59,12 @@ class SynchronizedProfile {
 };
 
 /// Computes the synchronized profile of input (vf must be empty or zero: the profile ends at
-/// rest). Returns kOk, or kInvalidInput with *message (when not null) naming the bad field.
-/// Sub-microsecond for the reference arm; allocates only on failure.
+/// rest). min_duration_s [0] stretches every joint further, to max(T*, min_duration_s): the warm
+/// start of a motion that must arrive at a given time. Returns kOk, or kInvalidInput with
+/// *message (when not null) naming the bad field. Sub-microsecond for the reference arm;
+/// allocates only on failure.
 MotionResult synchronized_profile(const MotionLimits& limits, const MotionInput& input,
-                                  SynchronizedProfile* profile, std::string* message = nullptr);
+                                  SynchronizedProfile* profile, std::string* message = nullptr,
+                                  double min_duration_s = 0.0);
 
 }  // namespace dockplan::solver

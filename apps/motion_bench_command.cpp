@@ -1,0 +1,252 @@
+// dockplan motion-bench: measures time-optimal joint motion on random cases of one arm (fixed
+// seed, one thread): the gap (T_ipopt − T*)/T* to the analytic synchronized profile, both solve
+// times, and interception of drifting vehicles with its final TCP pose error.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "dockplan/solver/interception.hpp"
+#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/synchronized_profile.hpp"
+#include "dockplan/solver/time_optimal_motion.hpp"
+#include "latency_stats.hpp"
+#include "model_paths.hpp"
+
+namespace dockplan::apps {
+namespace {
+
+struct BenchArgs {
+  std::string model = default_model();
+  int cases = 1000;
+  int interception_cases = 100;
+  int segments = solver::TimeOptimalOptions{}.segments;
+  std::string mesh = "aligned";
+  unsigned seed = 5;
+  bool json = false;
+};
+
+#ifdef NDEBUG
+constexpr const char* kBuild = "Release";
+#else
+constexpr const char* kBuild = "Debug (figures not representative)";
+#endif
+
+using Clock = std::chrono::steady_clock;
+
+solver::JointVector random_configuration(const solver::MotionLimits& limits, double fraction,
+                                         std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  solver::JointVector q(limits.dof());
+  for (int i = 0; i < limits.dof(); ++i) {
+    const double middle = 0.5 * (limits.lower[i] + limits.upper[i]);
+    const double half = 0.5 * fraction * (limits.upper[i] - limits.lower[i]);
+    q[i] = middle + (2.0 * unit(rng) - 1.0) * half;
+  }
+  return q;
+}
+
+// One analytic solve is far below the clock's resolution: time a batch and divide.
+double analytic_ns(const solver::MotionLimits& limits, const solver::MotionInput& input,
+                   solver::SynchronizedProfile* profile) {
+  constexpr int kRepeats = 200;
+  double sink = 0.0;
+  const auto start = Clock::now();
+  for (int r = 0; r < kRepeats; ++r) {
+    solver::synchronized_profile(limits, input, profile);
+    sink += profile->duration();
+  }
+  const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+  if (sink < 0.0) std::printf("impossible\n");  // keeps the loop from being optimised away
+  return ns / kRepeats;
+}
+
+struct PointToPoint {
+  std::vector<double> gaps, ipopt_ms, analytic;
+  int limits_ok = 0;
+  int failures = 0;
+};
+
+PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLimits& limits) {
+  solver::TimeOptimalOptions options;
+  options.segments = args.segments;
+  options.mesh = args.mesh == "uniform" ? solver::MeshPolicy::kUniform
+                                        : solver::MeshPolicy::kProfileAligned;
+  solver::TimeOptimalMotion motion(limits, options);
+  std::mt19937_64 rng(args.seed);
+  PointToPoint out;
+  for (int c = 0; c < args.cases; ++c) {
+    solver::MotionInput input;
+    input.q0 = random_configuration(limits, 1.0, rng);
+    input.qf = random_configuration(limits, 1.0, rng);
+    solver::SynchronizedProfile profile;
+    out.analytic.push_back(analytic_ns(limits, input, &profile));
+    solver::MotionOutput result;
+    if (motion.solve(input, &result) != solver::MotionResult::kOk) {
+      ++out.failures;
+      std::fprintf(stderr, "case %d: %s\n", c, result.message.c_str());
+      continue;
+    }
+    out.gaps.push_back((result.duration_s - profile.duration()) / profile.duration());
+    out.ipopt_ms.push_back(result.solve_ms);
+    out.limits_ok += result.limits.ok ? 1 : 0;
+  }
+  return out;
+}
+
+struct Interception {
+  int successes = 0;
+  int no_interception = 0;
+  double position_error_max_m = 0.0;
+  double orientation_error_max_rad = 0.0;
+  double late_max_s = 0.0;  // T − the constructed docking time (> 0 would mean a missed earlier one)
+  std::vector<double> ms;
+};
+
+// A vehicle built around a reachable docking pose: its grasp frame is the TCP frame at a random
+// configuration, it approaches along its travel direction with a random sideways drift, and it
+// is there some time after the arm could first arrive.
+solver::InterceptionInput drifting_vehicle(const solver::KinematicChain& chain,
+                                           const solver::MotionLimits& limits,
+                                           std::mt19937_64& rng, double* t_dock) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const solver::JointVector q_dock = random_configuration(limits, 0.8, rng);
+  const solver::TipPose<double> tcp = chain.tip_pose(q_dock.data());
+  const Eigen::Matrix3d R_DB =
+      tcp.R_RT * Eigen::AngleAxisd(-std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d velocity = (0.05 + 0.25 * unit(rng)) * R_DB.col(0) +
+                                   (0.2 * unit(rng) - 0.1) * R_DB.col(1) +
+                                   (0.2 * unit(rng) - 0.1) * R_DB.col(2);
+  solver::InterceptionInput input;
+  input.q0 = random_configuration(limits, 1.0, rng);
+  solver::SynchronizedProfile profile;
+  solver::synchronized_profile(limits, {input.q0, {}, q_dock, {}}, &profile);
+  *t_dock = profile.duration() + 0.2 + 1.8 * unit(rng);
+  input.vehicle = {tcp.p_RT - velocity * *t_dock, velocity, tcp.R_RT};
+  input.horizon_s = *t_dock + 5.0;
+  return input;
+}
+
+Interception bench_interception(const BenchArgs& args, const solver::KinematicChain& chain,
+                                const solver::MotionLimits& limits) {
+  solver::InterceptionPlanner planner(chain);
+  std::mt19937_64 rng(args.seed + 1);
+  Interception out;
+  for (int c = 0; c < args.interception_cases; ++c) {
+    double t_dock = 0.0;
+    const solver::InterceptionInput input = drifting_vehicle(chain, limits, rng, &t_dock);
+    solver::InterceptionOutput result;
+    const solver::MotionResult code = planner.plan(input, &result);
+    out.ms.push_back(result.solve_ms);
+    if (code == solver::MotionResult::kNoInterception) ++out.no_interception;
+    if (code != solver::MotionResult::kOk) {
+      std::fprintf(stderr, "interception case %d: %s\n", c, result.message.c_str());
+      continue;
+    }
+    const bool accurate = result.position_error_m <= 1e-3 && result.orientation_error_rad <= 1e-3;
+    out.successes += accurate && result.limits.ok ? 1 : 0;
+    out.position_error_max_m = std::max(out.position_error_max_m, result.position_error_m);
+    out.orientation_error_max_rad =
+        std::max(out.orientation_error_max_rad, result.orientation_error_rad);
+    out.late_max_s = std::max(out.late_max_s, result.T_s - t_dock);
+  }
+  return out;
+}
+
+double max_of(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
+}
+double min_of(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : *std::min_element(v.begin(), v.end());
+}
+
+int run(const BenchArgs& args) {
+  if (args.cases < 1) throw std::invalid_argument("--cases must be >= 1");
+  if (args.interception_cases < 0) throw std::invalid_argument("--interception-cases must be >= 0");
+  const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  const solver::MotionLimits limits = solver::MotionLimits::FromChain(chain);
+  const PointToPoint p2p = bench_point_to_point(args, limits);
+  const Interception icp = bench_interception(args, chain, limits);
+  nlohmann::json out = {
+      {"model", chain.model_name()},
+      {"build", kBuild},
+      {"threads", 1},
+      {"seed", args.seed},
+      {"cases", args.cases},
+      {"segments", args.segments},
+      {"mesh", args.mesh},
+      {"failures", p2p.failures},
+      {"limits_ok", p2p.limits_ok},
+      {"gap_min", min_of(p2p.gaps)},
+      {"gap_median", percentile(p2p.gaps, 50)},
+      {"gap_p99", percentile(p2p.gaps, 99)},
+      {"gap_max", max_of(p2p.gaps)},
+      {"ipopt_median_ms", percentile(p2p.ipopt_ms, 50)},
+      {"ipopt_p99_ms", percentile(p2p.ipopt_ms, 99)},
+      {"analytic_median_ns", percentile(p2p.analytic, 50)},
+      {"analytic_p99_ns", percentile(p2p.analytic, 99)},
+      {"interception",
+       {{"cases", args.interception_cases},
+        {"successes", icp.successes},
+        {"no_interception", icp.no_interception},
+        {"position_error_max_m", icp.position_error_max_m},
+        {"orientation_error_max_rad", icp.orientation_error_max_rad},
+        {"late_max_s", icp.late_max_s},
+        {"median_ms", percentile(icp.ms, 50)},
+        {"p99_ms", percentile(icp.ms, 99)}}}};
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("motion-bench %s (%s build, 1 thread, seed %u)\n", chain.model_name().c_str(), kBuild,
+              args.seed);
+  std::printf("point-to-point, %d rest-to-rest cases, %d segments (%s mesh): %d failures, %d with "
+              "limits ok\n", args.cases, args.segments, args.mesh.c_str(), p2p.failures,
+              p2p.limits_ok);
+  std::printf("  gap (T_ipopt - T*)/T*: min %.3e  median %.3e  p99 %.3e  max %.3e\n",
+              min_of(p2p.gaps), percentile(p2p.gaps, 50), percentile(p2p.gaps, 99),
+              max_of(p2p.gaps));
+  std::printf("  Ipopt solve:    median %.3f ms  p99 %.3f ms\n", percentile(p2p.ipopt_ms, 50),
+              percentile(p2p.ipopt_ms, 99));
+  std::printf("  analytic solve: median %.1f ns  p99 %.1f ns\n", percentile(p2p.analytic, 50),
+              percentile(p2p.analytic, 99));
+  std::printf("interception, %d drifting-vehicle cases: %d within 1 mm / 1 mrad (%d without "
+              "interception); max error %.3e m, %.3e rad; median %.1f ms, p99 %.1f ms\n",
+              args.interception_cases, icp.successes, icp.no_interception,
+              icp.position_error_max_m, icp.orientation_error_max_rad, percentile(icp.ms, 50),
+              percentile(icp.ms, 99));
+  return 0;
+}
+
+}  // namespace
+
+Command add_motion_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "motion-bench", "Measure time-optimal motion: gap to the analytic profile, solve times, "
+                      "interception accuracy (Release build, one thread)");
+  sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
+  sub->add_option("--cases", args->cases, "Random rest-to-rest cases")->capture_default_str();
+  sub->add_option("--interception-cases", args->interception_cases,
+                  "Random drifting-vehicle interception cases")
+      ->capture_default_str();
+  sub->add_option("--segments", args->segments, "Transcription segments")->capture_default_str();
+  sub->add_option("--mesh", args->mesh, "Knots: aligned (to the analytic profile) or uniform")
+      ->check(CLI::IsMember({"aligned", "uniform"}))
+      ->capture_default_str();
+  sub->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  sub->add_flag("--json", args->json,
+                "Print JSON: gap_median, gap_max, ipopt_median_ms, analytic_median_ns, ...");
+  return {sub, [args]() { return run(*args); }};
+}
+
+}  // namespace dockplan::apps

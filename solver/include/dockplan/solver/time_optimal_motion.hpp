@@ -1,0 +1,83 @@
+#pragma once
+// Time-optimal joint motion by direct transcription and Ipopt: from (q0, q̇0) to (qf, q̇f) for all
+// joints together, free final time, per-joint position, velocity and acceleration limits that hold
+// at every t (not only at the knots), warm-started from the analytic synchronized profile.
+
+#include <memory>
+#include <string>
+
+#include "dockplan/solver/joint_trajectory.hpp"
+#include "dockplan/solver/motion_input.hpp"
+
+namespace dockplan::solver {
+
+namespace internal {
+class TranscriptionSolver;
+}
+
+/// Where the transcription puts its knots.
+enum class MeshPolicy {
+  /// At every phase switch of the analytic warm start (all joints), the intervals between them
+  /// split evenly: the warm start is a feasible point, so T_ipopt <= T* up to the tolerance.
+  kProfileAligned,
+  /// Evenly spaced: no knowledge of the warm start, within about amax·T²/(4·vmax·N²) of optimal.
+  kUniform,
+};
+
+/// Settings of TimeOptimalMotion; defaults in brackets.
+struct TimeOptimalOptions {
+  /// Segments of the transcription [16], each with one constant acceleration per joint. With
+  /// kProfileAligned at least the number of the warm start's phase intervals (<= 2·dof + 1).
+  int segments = 16;
+  /// Knot placement [kProfileAligned].
+  MeshPolicy mesh = MeshPolicy::kProfileAligned;
+  /// Ipopt's tol (overall optimality) [1e-6].
+  double tolerance = 1e-6;
+  /// Ipopt's constr_viol_tol [1e-9]: bounds the dynamics residual and so the final-state error.
+  double constraint_tolerance = 1e-9;
+  /// Ipopt's max_iter [300].
+  int max_iterations = 300;
+  /// Relative shrink of the velocity, acceleration and position limits given to Ipopt [1e-6], so
+  /// the trajectory rebuilt from the solver's accelerations keeps the true limits despite the
+  /// solver's round-off.
+  double limit_margin = 1e-6;
+  /// Longest accepted duration, s [1000].
+  double max_duration_s = 1000.0;
+};
+
+/// What a solve produced.
+struct MotionOutput {
+  MotionResult result = MotionResult::kInvalidInput;
+  std::string message;        ///< why, when result != kOk
+  double duration_s = 0.0;    ///< T from Ipopt, s
+  double analytic_s = 0.0;    ///< T* of the synchronized profile (to rest), the warm start
+  double solve_ms = 0.0;      ///< wall time of the Ipopt solve, ms
+  int iterations = 0;         ///< Ipopt iterations
+  JointTrajectory trajectory; ///< sample() gives (q, q̇, q̈) at any t
+  LimitCheck limits;          ///< dense check of the returned trajectory
+};
+
+/// Solves time-optimal motions of one chain's limits. Not thread-safe (it owns an Ipopt
+/// application): one instance per thread.
+class TimeOptimalMotion {
+ public:
+  explicit TimeOptimalMotion(MotionLimits limits, const TimeOptimalOptions& options = {});
+  ~TimeOptimalMotion();
+  TimeOptimalMotion(TimeOptimalMotion&&) noexcept;
+  TimeOptimalMotion& operator=(TimeOptimalMotion&&) noexcept;
+
+  /// Validates input (errors name the field, the joint and the value), warm-starts from the
+  /// synchronized profile and solves. kOk only when Ipopt converged and the dense limit check of
+  /// the trajectory passed.
+  MotionResult solve(const MotionInput& input, MotionOutput* output);
+
+  const MotionLimits& limits() const { return limits_; }
+  const TimeOptimalOptions& options() const { return options_; }
+
+ private:
+  MotionLimits limits_;
+  TimeOptimalOptions options_;
+  std::unique_ptr<internal::TranscriptionSolver> solver_;
+};
+
+}  // namespace dockplan::solver

@@ -1,0 +1,109 @@
+#pragma once
+// Private to solver/: the direct transcription every Ipopt joint-motion planner shares.
+//
+// Scheme: N segments with durations h_k = σ_k T (fixed fractions σ_k, free final time T), state
+// (q_k, q̇_k) at each knot, one constant acceleration a_k per segment; the dynamics are the exact
+// integrals of constant acceleration. Limits then hold at every t by construction: |q̇| is linear
+// in a segment, so knot bounds cover it; q is a quadratic whose Bézier control points are q_k,
+// q_k + h_k q̇_k / 2 and q_{k+1}, so bounding the middle one (convex hull) covers the segment.
+
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "dockplan/solver/joint_trajectory.hpp"
+#include "dockplan/solver/motion_input.hpp"
+
+namespace dockplan::solver {
+class SynchronizedProfile;
+}
+
+namespace dockplan::solver::internal {
+
+/// Nonlinear equality or inequality rows on the final knot's (q_N, q̇_N) and T.
+class TerminalConstraint {
+ public:
+  virtual ~TerminalConstraint() = default;
+  virtual int rows() const = 0;
+  virtual void bounds(double* lower, double* upper) const = 0;
+  virtual void evaluate(const double* q, const double* v, double T, double* g) const = 0;
+  /// Row-major rows x dof blocks dq and dv, and rows values dT.
+  virtual void jacobian(const double* q, const double* v, double T, double* dq, double* dv,
+                        double* dT) const = 0;
+};
+
+/// Rows on the positions of every knot after the first (e.g. clearance).
+class KnotConstraint {
+ public:
+  virtual ~KnotConstraint() = default;
+  virtual int rows() const = 0;
+  virtual void bounds(double* lower, double* upper) const = 0;
+  virtual void evaluate(const double* q, double* g) const = 0;
+  /// Row-major rows x dof.
+  virtual void jacobian(const double* q, double* dq) const = 0;
+};
+
+/// One transcription to solve. Pointers must outlive solve().
+struct TranscriptionProblem {
+  const MotionLimits* limits = nullptr;
+  Eigen::VectorXd fractions;  ///< σ_k, sum 1
+  double limit_margin = 1e-6;  ///< relative shrink of velocity, acceleration and position limits
+  JointVector q0, v0;
+  bool fix_final_q = true;  ///< q_N = qf (else left to the terminal constraint)
+  bool fix_final_v = true;  ///< q̇_N = vf (else free within the velocity limit)
+  JointVector qf, vf;
+  const TerminalConstraint* terminal = nullptr;
+  const KnotConstraint* knot = nullptr;
+  double T_min = 1e-3;
+  double T_max = 1e3;
+  double smoothing_weight = 0.0;  ///< w in the objective T + w ∫ |q̈|² dt
+  /// Warm start: duration and the state at each knot (dof x N+1).
+  double T_start = 1.0;
+  Eigen::MatrixXd q_start, v_start;
+};
+
+struct TranscriptionSolution {
+  bool converged = false;
+  int ipopt_status = 0;
+  int iterations = 0;
+  double T = 0.0;
+  JointTrajectory trajectory;  ///< rebuilt from q0, v0 and the accelerations: continuous
+  JointVector q_final;         ///< the solver's final knot (before rebuilding)
+};
+
+/// Owns one configured IpoptApplication (print_level 0) and solves problems with it. Not
+/// thread-safe; one per thread.
+class TranscriptionSolver {
+ public:
+  struct Settings {
+    double tolerance = 1e-6;
+    double constraint_tolerance = 1e-9;
+    int max_iterations = 300;
+    /// true: the exact Hessian of the dynamics and objective, plus central differences of the
+    /// exact Jacobians of terminal and knot rows; false: Ipopt's limited-memory approximation.
+    bool exact_hessian = true;
+  };
+  explicit TranscriptionSolver(const Settings& settings);
+  ~TranscriptionSolver();
+  TranscriptionSolver(const TranscriptionSolver&) = delete;
+  TranscriptionSolver& operator=(const TranscriptionSolver&) = delete;
+
+  TranscriptionSolution solve(const TranscriptionProblem& problem);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Uniform fractions σ_k = 1/N.
+Eigen::VectorXd uniform_fractions(int segments);
+
+/// Fractions whose knots include every phase switch of every joint of the analytic profile, each
+/// interval between switches split evenly so that the total is max(segments, intervals). The
+/// profile itself is then a point of the transcription, so the solver can only improve on it.
+Eigen::VectorXd profile_fractions(const SynchronizedProfile& profile, int segments);
+
+/// Sets problem->T_start and the knot states from the analytic profile at problem->fractions.
+void warm_start(const SynchronizedProfile& profile, TranscriptionProblem* problem);
+
+}  // namespace dockplan::solver::internal

@@ -1,0 +1,8 @@
+dockplan_test(motion_test
+  SOURCES
+    synchronized_profile_test.cpp
+    time_optimal_motion_test.cpp
+    interception_test.cpp
+    motion_input_test.cpp
+  DEPENDS dockplan::solver
+  LABELS motion)

@@ -1,0 +1,134 @@
+#include "dockplan/solver/time_optimal_motion.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "dockplan/solver/synchronized_profile.hpp"
+#include "motion_arm.hpp"
+
+namespace dockplan::solver {
+namespace {
+
+using testing::motion_limits;
+using testing::random_q;
+
+// Independent of check_limits(): resample at many evenly spaced times and compare each value
+// with its limit directly.
+void expect_within_limits_densely(const MotionLimits& L, const JointTrajectory& trajectory) {
+  const int n = L.dof();
+  JointVector q(n), v(n), a(n);
+  constexpr int kSamples = 5000;
+  for (int s = 0; s <= kSamples; ++s) {
+    const double t = trajectory.duration() * s / kSamples;
+    trajectory.sample(t, q.data(), v.data(), a.data());
+    for (int i = 0; i < n; ++i) {
+      ASSERT_GE(q[i], L.lower[i]) << "joint " << i << " t " << t;
+      ASSERT_LE(q[i], L.upper[i]) << "joint " << i << " t " << t;
+      ASSERT_LE(std::abs(v[i]), L.velocity[i]) << "joint " << i << " t " << t;
+      ASSERT_LE(std::abs(a[i]), L.acceleration[i]) << "joint " << i << " t " << t;
+    }
+  }
+}
+
+void expect_reaches(const JointTrajectory& trajectory, const JointVector& qf, const JointVector& vf) {
+  JointVector q(qf.size()), v(qf.size());
+  trajectory.sample(trajectory.duration(), q.data(), v.data(), nullptr);
+  EXPECT_LT((q - qf).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((v - vf).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+TEST(TimeOptimalMotion, RestToRestMatchesTheAnalyticOptimumAndKeepsLimitsEverywhere) {
+  const MotionLimits& L = motion_limits();
+  TimeOptimalMotion motion(L);
+  std::mt19937_64 rng(21);
+  for (int c = 0; c < 40; ++c) {
+    const MotionInput in{random_q(rng), {}, random_q(rng), {}};
+    MotionOutput out;
+    ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << "case " << c << ": " << out.message;
+    const double gap = (out.duration_s - out.analytic_s) / out.analytic_s;
+    // Never faster than the true optimum (beyond the 1e-6 limit margin), never far slower.
+    EXPECT_GT(gap, -1e-7) << "case " << c;
+    EXPECT_LT(gap, 1e-4) << "case " << c;
+    EXPECT_TRUE(out.limits.ok) << out.limits.violation;
+    expect_within_limits_densely(L, out.trajectory);
+    expect_reaches(out.trajectory, in.qf, JointVector::Zero(L.dof()));
+  }
+}
+
+TEST(TimeOptimalMotion, UniformMeshStaysWithinOnePercent) {
+  const MotionLimits& L = motion_limits();
+  TimeOptimalOptions options;
+  options.mesh = MeshPolicy::kUniform;
+  options.segments = 32;
+  TimeOptimalMotion motion(L, options);
+  std::mt19937_64 rng(22);
+  for (int c = 0; c < 15; ++c) {
+    const MotionInput in{random_q(rng), {}, random_q(rng), {}};
+    MotionOutput out;
+    ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << out.message;
+    const double gap = (out.duration_s - out.analytic_s) / out.analytic_s;
+    EXPECT_GT(gap, -1e-7);
+    EXPECT_LT(gap, 0.01);
+    expect_within_limits_densely(L, out.trajectory);
+  }
+}
+
+TEST(TimeOptimalMotion, FromAMovingStartNeverBeatsTheAnalyticBound) {
+  const MotionLimits& L = motion_limits();
+  TimeOptimalMotion motion(L);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int c = 0; c < 20; ++c) {
+    MotionInput in{random_q(rng, 0.7), JointVector(L.dof()), random_q(rng, 0.7), {}};
+    for (int i = 0; i < L.dof(); ++i) in.v0[i] = 0.8 * unit(rng) * L.velocity[i];
+    MotionOutput out;
+    ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << "case " << c << ": " << out.message;
+    EXPECT_GE(out.duration_s, out.analytic_s * (1.0 - 1e-7));
+    expect_within_limits_densely(L, out.trajectory);
+    expect_reaches(out.trajectory, in.qf, JointVector::Zero(L.dof()));
+    JointVector v(L.dof());
+    out.trajectory.sample(0.0, nullptr, v.data(), nullptr);
+    EXPECT_LT((v - in.v0).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(TimeOptimalMotion, ArrivesWithARequestedVelocity) {
+  const MotionLimits& L = motion_limits();
+  TimeOptimalMotion motion(L);
+  const int n = L.dof();
+  MotionInput in{JointVector::Zero(n), {}, JointVector::Constant(n, 0.6), JointVector::Constant(n, 0.3)};
+  MotionOutput out;
+  ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << out.message;
+  expect_reaches(out.trajectory, in.qf, in.vf);
+  expect_within_limits_densely(L, out.trajectory);
+  // Arriving while still moving is faster than having to stop.
+  EXPECT_LT(out.duration_s, out.analytic_s);
+}
+
+TEST(TimeOptimalMotion, ZeroMoveIsImmediate) {
+  const int n = motion_limits().dof();
+  TimeOptimalMotion motion(motion_limits());
+  MotionOutput out;
+  ASSERT_EQ(motion.solve({JointVector::Constant(n, 0.1), {}, JointVector::Constant(n, 0.1), {}}, &out),
+            MotionResult::kOk);
+  EXPECT_EQ(out.duration_s, 0.0);
+  EXPECT_EQ(out.trajectory.segments(), 0);
+}
+
+TEST(TimeOptimalMotion, OneJointDominates) {
+  const MotionLimits& L = motion_limits();
+  TimeOptimalMotion motion(L);
+  MotionInput in{JointVector::Zero(5), {}, JointVector::Zero(5), {}};
+  in.qf[0] = 2.4;   // slew: trapezoid 2.4/0.8 + 0.8/2 = 3.4 s
+  in.qf[4] = 0.05;  // wrist roll: a short triangle, stretched
+  MotionOutput out;
+  ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << out.message;
+  EXPECT_NEAR(out.analytic_s, 3.4, 1e-12);
+  EXPECT_NEAR(out.duration_s, 3.4, 3.4 * 1e-5);
+  expect_reaches(out.trajectory, in.qf, JointVector::Zero(5));
+}
+
+}  // namespace
+}  // namespace dockplan::solver
