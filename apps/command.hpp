@@ -15,7 +15,13 @@ struct Command {
 };
 
 Command add_model_command(CLI::App& app);
+Command add_serve_command(CLI::App& app);
+Command add_plan_command(CLI::App& app);
+Command add_plan_bench_command(CLI::App& app);
 Command add_motion_command(CLI::App& app);
 Command add_motion_bench_command(CLI::App& app);
+Command add_analyze_command(CLI::App& app);
+Command add_ik_command(CLI::App& app);
+Command add_ik_bench_command(CLI::App& app);
 
 }  // namespace dockplan::apps

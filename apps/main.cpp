@@ -15,8 +15,14 @@ int main(int argc, char** argv) {
 
   std::vector<dockplan::apps::Command> commands{
       dockplan::apps::add_model_command(app),
+      dockplan::apps::add_serve_command(app),
+      dockplan::apps::add_plan_command(app),
+      dockplan::apps::add_plan_bench_command(app),
       dockplan::apps::add_motion_command(app),
       dockplan::apps::add_motion_bench_command(app),
+      dockplan::apps::add_analyze_command(app),
+      dockplan::apps::add_ik_command(app),
+      dockplan::apps::add_ik_bench_command(app),
   };
 
   try {

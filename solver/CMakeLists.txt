@@ -5,6 +5,7 @@ dockplan_module(solver
     Eigen3::Eigen
   PRIVATE_DEPENDS
     PkgConfig::URDFDOM
+    Ceres::ceres
     dockplan::ipopt
     fcl
     tinyxml2::tinyxml2

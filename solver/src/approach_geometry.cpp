@@ -1,5 +1,6 @@
 #include "dockplan/solver/approach_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -69,6 +70,21 @@ ApproachPath::ApproachPath(const ApproachDirection& direction, double u_m, doubl
   if (!std::isfinite(v_m)) reject("v", v_m, "offset must be finite (m)");
   if (!p_DR.allFinite()) throw std::invalid_argument("reference_point: must be finite");
   p_DP_ = p_DR + u_m * direction.h() + v_m * direction.w();
+}
+
+GraspedPath path_of_grasp(const Eigen::Matrix3d& R_DG, const Eigen::Vector3d& p_DG,
+                          const Eigen::Vector3d& p_DR) {
+  const Eigen::Matrix3d R_DB =
+      R_DG * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d d = R_DB.col(0);
+  const ApproachDirection direction(std::atan2(d.y(), d.x()),
+                                    std::asin(std::clamp(d.z(), -1.0, 1.0)));
+  Eigen::Matrix3d B;
+  B << direction.d(), direction.h(), direction.w();
+  const Eigen::Matrix3d roll = B.transpose() * R_DB;
+  const Eigen::Vector3d delta = p_DG - p_DR;
+  return {direction, std::atan2(roll(2, 1), roll(1, 1)), direction.h().dot(delta),
+          direction.w().dot(delta), direction.d().dot(delta)};
 }
 
 }  // namespace dockplan::solver

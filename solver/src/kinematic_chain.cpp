@@ -164,6 +164,11 @@ void KinematicChain::rotate(const Segment& g, double angle, Eigen::Matrix3d* R) 
 }
 
 void KinematicChain::jacobian(const double* q, Jacobian* J) const {
+  TipPose<double> pose;
+  pose_and_jacobian(q, &pose, J);
+}
+
+void KinematicChain::pose_and_jacobian(const double* q, TipPose<double>* pose, Jacobian* J) const {
   // Same walk as tip_pose(), remembering each joint's axis and origin in the root frame.
   Eigen::Matrix<double, 3, kMaxDof> axes;
   Eigen::Matrix<double, 3, kMaxDof> origins;
@@ -183,6 +188,9 @@ void KinematicChain::jacobian(const double* q, Jacobian* J) const {
     }
   }
   p += R * X_LT_.translation();
+  if (tip_rotates_) R = R * X_LT_.linear();
+  pose->R_RT = R;
+  pose->p_RT = p;
   J->resize(6, dof());
   for (Eigen::Index c = 0; c < dof(); ++c) {
     if (joints_[static_cast<std::size_t>(c)].is_prismatic()) {

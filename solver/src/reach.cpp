@@ -9,20 +9,22 @@
 namespace dockplan::solver {
 namespace {
 
-struct AxisLine {
+// The set the distance is measured from: the line through point along direction (a joint axis),
+// or the point alone when direction is zero.
+struct Anchor {
   Eigen::Vector3d point;
-  Eigen::Vector3d direction;  // unit
+  Eigen::Vector3d direction;  // unit, or zero
 };
 
-AxisLine first_axis(const KinematicChain& chain) {
+Anchor first_axis(const KinematicChain& chain) {
   const Joint& j = chain.joint(0);
   return {j.X_PJ.translation(), j.X_PJ.linear() * j.axis};
 }
 
-// Distance from the axis to the tip, and the unit radial direction it grows along.
-double radial_distance(const AxisLine& axis, const Eigen::Vector3d& p, Eigen::Vector3d* radial) {
-  Eigen::Vector3d r = p - axis.point;
-  r -= axis.direction * axis.direction.dot(r);
+// Distance from the anchor to the tip, and the unit direction it grows along.
+double anchor_distance(const Anchor& anchor, const Eigen::Vector3d& p, Eigen::Vector3d* radial) {
+  Eigen::Vector3d r = p - anchor.point;
+  r -= anchor.direction * anchor.direction.dot(r);
   const double d = r.norm();
   *radial = d > 0.0 ? Eigen::Vector3d(r / d) : Eigen::Vector3d::Zero();
   return d;
@@ -34,15 +36,15 @@ std::pair<double, double> search_range(const Joint& j) {
   return {j.limits.lower, j.limits.upper};
 }
 
-double distance_at(const KinematicChain& chain, const AxisLine& axis, const JointVector& q,
+double distance_at(const KinematicChain& chain, const Anchor& anchor, const JointVector& q,
                    Eigen::Vector3d* radial) {
-  return radial_distance(axis, chain.tip_pose(q.data()).p_RT, radial);
+  return anchor_distance(anchor, chain.tip_pose(q.data()).p_RT, radial);
 }
 
-// Projected gradient ascent on the radial distance, with a halving step.
-double refine(const KinematicChain& chain, const AxisLine& axis, JointVector q) {
+// Projected gradient ascent on the distance, with a growing / halving step.
+double refine(const KinematicChain& chain, const Anchor& anchor, JointVector q) {
   Eigen::Vector3d radial;
-  double best = distance_at(chain, axis, q, &radial);
+  double best = distance_at(chain, anchor, q, &radial);
   double step = 0.1;
   Jacobian J;
   for (int iteration = 0; iteration < 400 && step > 1e-10; ++iteration) {
@@ -56,7 +58,7 @@ double refine(const KinematicChain& chain, const AxisLine& axis, JointVector q) 
       trial[i] = std::clamp(trial[i], lo, hi);
     }
     Eigen::Vector3d trial_radial;
-    const double d = distance_at(chain, axis, trial, &trial_radial);
+    const double d = distance_at(chain, anchor, trial, &trial_radial);
     if (d > best) {
       best = d;
       q = trial;
@@ -69,10 +71,7 @@ double refine(const KinematicChain& chain, const AxisLine& axis, JointVector q) 
   return best;
 }
 
-}  // namespace
-
-double reach(const KinematicChain& chain) {
-  const AxisLine axis = first_axis(chain);
+double farthest(const KinematicChain& chain, const Anchor& anchor) {
   std::mt19937_64 rng(20261213);
   constexpr int kSamples = 2000;
   constexpr int kRefined = 8;
@@ -85,13 +84,21 @@ double reach(const KinematicChain& chain) {
       q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
     }
     Eigen::Vector3d radial;
-    samples.emplace_back(distance_at(chain, axis, q, &radial), q);
+    samples.emplace_back(distance_at(chain, anchor, q, &radial), q);
   }
   std::partial_sort(samples.begin(), samples.begin() + kRefined, samples.end(),
                     [](const auto& a, const auto& b) { return a.first > b.first; });
   double best = 0.0;
-  for (int k = 0; k < kRefined; ++k) best = std::max(best, refine(chain, axis, samples[k].second));
+  for (int k = 0; k < kRefined; ++k) best = std::max(best, refine(chain, anchor, samples[k].second));
   return best;
+}
+
+}  // namespace
+
+double reach(const KinematicChain& chain) { return farthest(chain, first_axis(chain)); }
+
+double reach_from_point(const KinematicChain& chain, const Eigen::Vector3d& p_R) {
+  return farthest(chain, {p_R, Eigen::Vector3d::Zero()});
 }
 
 }  // namespace dockplan::solver

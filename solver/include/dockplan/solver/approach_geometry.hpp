@@ -62,4 +62,19 @@ class ApproachPath {
   Eigen::Vector3d p_DP_;
 };
 
+/// The approach a grasp frame belongs to: the vehicle attitude whose grasp frame is R_DG and the
+/// path through p_DG (offsets u, v and along-path s relative to the reference point p_DR).
+struct GraspedPath {
+  ApproachDirection direction;
+  double roll_rad;
+  double u_m;
+  double v_m;
+  double s_m;
+};
+
+/// Inverts R_DG(roll) and ApproachPath::point(s): throws std::invalid_argument (`pitch`) when the
+/// frame's travel direction is vertical.
+GraspedPath path_of_grasp(const Eigen::Matrix3d& R_DG, const Eigen::Vector3d& p_DG,
+                          const Eigen::Vector3d& p_DR);
+
 }  // namespace dockplan::solver

@@ -107,6 +107,9 @@ class KinematicChain {
 
   /// Geometric Jacobian at q (dof() values) into J, sized 6 x dof(). No allocation.
   void jacobian(const double* q, Jacobian* J) const;
+  /// Tip pose and geometric Jacobian at q in one walk of the chain (what Newton-type solvers
+  /// need at every iteration). No allocation.
+  void pose_and_jacobian(const double* q, TipPose<double>* pose, Jacobian* J) const;
   /// Geometric Jacobian at q. Throws std::invalid_argument when q.size() != dof().
   Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 

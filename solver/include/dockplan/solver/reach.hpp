@@ -11,4 +11,9 @@ namespace dockplan::solver {
 /// bound that is exact for serial arms whose maximum is a stationary point or a limit corner.
 double reach(const KinematicChain& chain);
 
+/// Largest distance (m) from the point p_R (root frame) to the tip over configurations within the
+/// position limits, found the same way as reach(). With p_R the first joint's origin it bounds
+/// where the arm can grasp at all.
+double reach_from_point(const KinematicChain& chain, const Eigen::Vector3d& p_R);
+
 }  // namespace dockplan::solver

@@ -1,0 +1,129 @@
+// dockplan ik: every docking pose of one approach path, or why it has none.
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "dockplan/solver/clearance.hpp"
+#include "dockplan/solver/docking_pose.hpp"
+#include "model_paths.hpp"
+
+namespace dockplan::apps {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+struct IkArgs {
+  std::string model = default_model();
+  double heading_deg = 0.0;
+  double pitch_deg = 0.0;
+  double roll_deg = 0.0;
+  std::vector<double> offset;
+  std::string mode = "full";
+  double clearance_m = solver::kDefaultClearanceM;
+  bool no_collision = false;
+  bool json = false;
+};
+
+nlohmann::json tcp_json(const solver::KinematicChain& chain, const solver::JointVector& q) {
+  const Eigen::Isometry3d X = chain.X_RT(q);
+  const Eigen::Quaterniond quaternion(X.linear());
+  return {{"position_m", {X.translation().x(), X.translation().y(), X.translation().z()}},
+          {"quaternion_xyzw", {quaternion.x(), quaternion.y(), quaternion.z(), quaternion.w()}}};
+}
+
+std::string reason_text(solver::NoPoseReason reason) {
+  switch (reason) {
+    case solver::NoPoseReason::kOutOfReach:
+      return "out of reach: the path passes farther from the first joint's axis than the arm reaches";
+    case solver::NoPoseReason::kJointLimits:
+      return "joint limits: the arm can match the grasp frame on this path only outside its limits";
+    case solver::NoPoseReason::kCollision:
+      return "collision: every pose within limits comes closer than the clearance";
+    default:
+      return "not found: no seed converged to a docking pose";
+  }
+}
+
+int run_ik(const IkArgs& args) {
+  const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  std::optional<solver::ClearanceModel> clearance;
+  if (!args.no_collision) clearance = solver::ClearanceModel::Load(chain, args.model);
+  if (args.offset.size() != 2) throw std::invalid_argument("--offset takes two values: U V (m)");
+  solver::DockingPoseOptions options;
+  options.mode = args.mode == "axis" ? solver::OrientationMode::kAxis : solver::OrientationMode::kFull;
+  options.roll_rad = args.roll_deg * kDegree;
+  options.clearance_m = args.clearance_m;
+  const solver::DockingPoseSolver solver(chain, clearance ? &*clearance : nullptr, options);
+  const auto direction = solver::ApproachDirection::FromDegrees(args.heading_deg, args.pitch_deg);
+  const solver::ApproachPath path(direction, args.offset[0], args.offset[1],
+                                  chain.X_R_fixed("base_link").translation());
+  const solver::PathPoses result = solver.solve_all(path);
+
+  if (args.json) {
+    nlohmann::json poses = nlohmann::json::array();
+    for (const solver::DockingPose& pose : result.poses) {
+      poses.push_back({{"q", std::vector<double>(pose.q.data(), pose.q.data() + pose.q.size())},
+                       {"s", pose.s_m},
+                       {"residual", pose.residual},
+                       {"clearance_m", std::isfinite(pose.clearance_m) ? nlohmann::json(pose.clearance_m)
+                                                                       : nlohmann::json(nullptr)},
+                       {"tcp", tcp_json(chain, pose.q)}});
+    }
+    nlohmann::json out = {{"heading_deg", args.heading_deg}, {"pitch_deg", args.pitch_deg},
+                          {"roll_deg", args.roll_deg},       {"offset_m", args.offset},
+                          {"mode", args.mode},               {"poses", poses}};
+    if (result.poses.empty()) out["reason"] = std::string(solver::to_string(result.reason));
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("path heading %.2f deg, pitch %.2f deg, roll %.2f deg, offset (%.3f, %.3f) m, mode %s\n",
+              args.heading_deg, args.pitch_deg, args.roll_deg, args.offset[0], args.offset[1],
+              args.mode.c_str());
+  if (result.poses.empty()) {
+    std::printf("no docking pose: %s\n", reason_text(result.reason).c_str());
+    return 0;
+  }
+  std::printf("%zu docking pose(s):\n", result.poses.size());
+  for (const solver::DockingPose& pose : result.poses) {
+    std::printf("  q [rad] =");
+    for (int i = 0; i < pose.q.size(); ++i) std::printf(" %8.4f", pose.q[i]);
+    std::printf("   s = %7.4f m   residual %.1e   clearance %s\n", pose.s_m, pose.residual,
+                std::isfinite(pose.clearance_m) ? (std::to_string(pose.clearance_m) + " m").c_str()
+                                                : "not checked");
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_ik_command(CLI::App& app) {
+  auto args = std::make_shared<IkArgs>();
+  CLI::App* sub = app.add_subcommand("ik", "Every docking pose of one approach path");
+  sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
+  sub->add_option("--heading", args->heading_deg, "Approach heading, deg (180 = head-on)")->required();
+  sub->add_option("--pitch", args->pitch_deg, "Approach pitch, deg (> 0 ascends), within (-90, 90)")
+      ->required();
+  sub->add_option("--roll", args->roll_deg, "Vehicle roll about its travel axis, deg")
+      ->capture_default_str();
+  sub->add_option("--offset", args->offset, "Path offsets U V on the projection plane, m")
+      ->expected(2)
+      ->required();
+  sub->add_option("--mode", args->mode, "Orientation mode: full (3 rotations) or axis (roll free)")
+      ->check(CLI::IsMember({"full", "axis"}))
+      ->capture_default_str();
+  sub->add_option("--clearance", args->clearance_m, "Least distance arm-DS and arm-arm, m")
+      ->capture_default_str();
+  sub->add_flag("--no-collision", args->no_collision, "Do not check collisions");
+  sub->add_flag("--json", args->json, "Print JSON: poses (q, s, residual, clearance_m, tcp), reason");
+  return {sub, [args] { return run_ik(*args); }};
+}
+
+}  // namespace dockplan::apps

@@ -1,0 +1,229 @@
+// Docking-pose IK: FK -> IK round trips, every pose of a path, bad input, unreachable paths.
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "dockplan/solver/clearance.hpp"
+#include "dockplan/solver/docking_pose.hpp"
+#include "../solver/reference_arm.hpp"
+
+namespace dockplan::solver {
+namespace {
+
+using dockplan::testing::reference_chain;
+using ::testing::HasSubstr;
+
+Eigen::Vector3d reference_point() { return reference_chain().X_R_fixed("base_link").translation(); }
+
+JointVector random_config(std::mt19937_64& rng) {
+  const KinematicChain& chain = reference_chain();
+  JointVector q(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    q[i] = std::uniform_real_distribution<double>(chain.joint(i).limits.lower,
+                                                  chain.joint(i).limits.upper)(rng);
+  }
+  return q;
+}
+
+// The path and roll whose grasp frame the TCP has at q.
+struct Target {
+  ApproachPath path;
+  double roll;
+};
+
+std::optional<Target> target_of(const JointVector& q) {
+  const Eigen::Isometry3d X = reference_chain().X_RT(q);
+  if (std::abs(X.linear()(2, 0)) > std::sin(85.0 * std::numbers::pi / 180.0)) return std::nullopt;
+  const GraspedPath g = path_of_grasp(X.linear(), X.translation(), reference_point());
+  return Target{ApproachPath(g.direction, g.u_m, g.v_m, reference_point()), g.roll_rad};
+}
+
+DockingPoseOptions options_with_roll(double roll) {
+  DockingPoseOptions options;
+  options.roll_rad = roll;
+  return options;
+}
+
+TEST(PathOfGrasp, InvertsTheGraspFrame) {
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 200; ++k) {
+    const JointVector q = random_config(rng);
+    const auto target = target_of(q);
+    if (!target) continue;
+    const Eigen::Isometry3d X = reference_chain().X_RT(q);
+    EXPECT_LT((target->path.direction().R_DG(target->roll) - X.linear()).norm(), 1e-12);
+    const double s = target->path.direction().d().dot(X.translation() - target->path.p_DP());
+    EXPECT_LT((target->path.point(s) - X.translation()).norm(), 1e-12);
+  }
+}
+
+TEST(DockingPose, WarmFastSolveRoundTripsRandomConfigurations) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> perturb(-0.05, 0.05);
+  int tried = 0, solved = 0, true_pose = 0;
+  for (int k = 0; k < 500; ++k) {
+    const JointVector q = random_config(rng);
+    const auto target = target_of(q);
+    if (!target) continue;
+    ++tried;
+    const DockingPoseSolver solver(reference_chain(), nullptr, options_with_roll(target->roll));
+    JointVector seed = q;
+    for (int i = 0; i < seed.size(); ++i) seed[i] += perturb(rng);
+    const auto pose = solver.solve_fast(target->path, seed);
+    if (!pose) continue;
+    ++solved;
+    EXPECT_LE(pose->residual, 1e-9);
+    EXPECT_TRUE(reference_chain().within_limits(pose->q));
+    // A 5-DOF arm on a 6-condition target has isolated poses: the warm start finds the true one,
+    // except near folds where two branches lie closer than the perturbation.
+    if ((pose->q - q).cwiseAbs().maxCoeff() < 1e-6) ++true_pose;
+    DockingPose checked;
+    EXPECT_TRUE(solver.verify(target->path, pose->q, &checked));
+    EXPECT_NEAR(checked.s_m, pose->s_m, 1e-9);
+  }
+  ASSERT_GT(tried, 400);
+  EXPECT_GE(solved, tried * 99 / 100);
+  EXPECT_GE(true_pose, solved * 97 / 100);
+}
+
+TEST(DockingPose, ColdPipelineFindsAPoseOfEveryReachableTarget) {
+  std::mt19937_64 rng(23);
+  JointVector mid = JointVector::Zero(5);
+  int tried = 0, solved = 0;
+  for (int k = 0; k < 300; ++k) {
+    const JointVector q = random_config(rng);
+    const auto target = target_of(q);
+    if (!target) continue;
+    ++tried;
+    const DockingPoseSolver solver(reference_chain(), nullptr, options_with_roll(target->roll));
+    const auto pose = solver.solve_one(target->path, mid);
+    if (!pose) continue;
+    ++solved;
+    EXPECT_LE(pose->residual, 1e-9);
+    EXPECT_TRUE(reference_chain().within_limits(pose->q));
+  }
+  EXPECT_EQ(solved, tried);
+}
+
+TEST(DockingPose, SolveAllFindsTheTrueConfigurationAmongDistinctPoses) {
+  std::mt19937_64 rng(29);
+  for (int k = 0; k < 40; ++k) {
+    const JointVector q = random_config(rng);
+    const auto target = target_of(q);
+    if (!target) continue;
+    const DockingPoseSolver solver(reference_chain(), nullptr, options_with_roll(target->roll));
+    const PathPoses all = solver.solve_all(target->path);
+    ASSERT_FALSE(all.poses.empty());
+    bool found = false;
+    for (std::size_t a = 0; a < all.poses.size(); ++a) {
+      EXPECT_LE(all.poses[a].residual, 1e-9);
+      found = found || solver.same_pose(all.poses[a].q, q) ||
+              (all.poses[a].q - q).cwiseAbs().maxCoeff() < 1e-6;
+      for (std::size_t b = 0; b < a; ++b) EXPECT_FALSE(solver.same_pose(all.poses[a].q, all.poses[b].q));
+    }
+    EXPECT_TRUE(found) << "true configuration " << q.transpose() << " not among " << all.poses.size();
+  }
+}
+
+TEST(DockingPose, ConstrainedSolveStaysWithinLimits) {
+  std::mt19937_64 rng(31);
+  int solved = 0;
+  for (int k = 0; k < 30; ++k) {
+    const JointVector q = random_config(rng);
+    const auto target = target_of(q);
+    if (!target) continue;
+    const DockingPoseSolver solver(reference_chain(), nullptr, options_with_roll(target->roll));
+    const auto pose = solver.solve_constrained(target->path, q + JointVector::Constant(5, 0.05));
+    if (!pose) continue;
+    ++solved;
+    EXPECT_TRUE(reference_chain().within_limits(pose->q));
+    EXPECT_LE(pose->residual, 1e-9);
+  }
+  EXPECT_GE(solved, 25);
+}
+
+TEST(DockingPose, AxisModeLeavesRollFreeAndStaysNearTheReference) {
+  // Head-on path 10 cm up: the stretched arm (q = 0) grasps it; any wrist roll does too.
+  DockingPoseOptions options;
+  options.mode = OrientationMode::kAxis;
+  options.reference = {0, 0, 0, 0, 0.3};
+  const DockingPoseSolver solver(reference_chain(), nullptr, options);
+  const ApproachPath path(ApproachDirection::FromDegrees(180, 0), 0.0, 0.10, reference_point());
+  JointVector seed = JointVector::Zero(5);
+  seed[4] = 0.1;
+  const auto pose = solver.solve_fast(path, seed);
+  ASSERT_TRUE(pose);
+  EXPECT_LE(pose->residual, 1e-9);
+  // The nearest pose to the reference is the reference itself: it is a docking pose in axis mode.
+  EXPECT_NEAR(pose->q[4], 0.3, 1e-6);
+  EXPECT_LT(pose->q.head<4>().cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(DockingPose, FarPathsHaveNoPoseAndSayWhy) {
+  const DockingPoseSolver solver(reference_chain(), nullptr, DockingPoseOptions{});
+  const ApproachDirection head_on = ApproachDirection::FromDegrees(180, 0);
+  const PathPoses far = solver.solve_all(ApproachPath(head_on, 2.5, 0.0, reference_point()));
+  EXPECT_TRUE(far.poses.empty());
+  EXPECT_EQ(far.reason, NoPoseReason::kOutOfReach);
+  const PathPoses above = solver.solve_all(ApproachPath(head_on, 0.0, 1.6, reference_point()));
+  EXPECT_TRUE(above.poses.empty());
+  EXPECT_NE(above.reason, NoPoseReason::kNone);
+}
+
+TEST(DockingPose, CollisionCheckingRejectsPosesInsideTheDs) {
+  const ClearanceModel clearance =
+      ClearanceModel::Load(reference_chain(), dockplan::testing::reference_urdf());
+  const DockingPoseSolver checked(reference_chain(), &clearance, DockingPoseOptions{});
+  const DockingPoseSolver unchecked(reference_chain(), nullptr, DockingPoseOptions{});
+  // A head-on path through the DS body's axis region: grasping it at the DS folds the arm into it.
+  const ApproachPath path(ApproachDirection::FromDegrees(180, 0), 0.0, 0.10, reference_point());
+  const PathPoses with = checked.solve_all(path);
+  const PathPoses without = unchecked.solve_all(path);
+  ASSERT_FALSE(without.poses.empty());
+  for (const DockingPose& pose : with.poses) EXPECT_GE(pose.clearance_m, 0.02);
+  EXPECT_LE(with.poses.size(), without.poses.size());
+}
+
+TEST(DockingPose, BadInputGetsClearErrors) {
+  const DockingPoseSolver solver(reference_chain(), nullptr, DockingPoseOptions{});
+  const ApproachPath path(ApproachDirection::FromDegrees(180, 0), 0.0, 0.1, reference_point());
+  const auto message = [](auto call) {
+    try {
+      call();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message([&] { solver.solve_fast(path, JointVector::Zero(4)); }),
+              HasSubstr("seed = 4 entries"));
+  JointVector nan_seed = JointVector::Zero(5);
+  nan_seed[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(message([&] { solver.solve_constrained(path, nan_seed); }), HasSubstr("non-finite"));
+  const JointVector short_start = JointVector::Zero(3);
+  EXPECT_THAT(message([&] { solver.solve_all(path, std::span(&short_start, 1)); }),
+              HasSubstr("warm start = 3 entries"));
+  DockingPoseOptions bad;
+  bad.clearance_m = -1;
+  EXPECT_THAT(message([&] { DockingPoseSolver(reference_chain(), nullptr, bad); }),
+              HasSubstr("clearance_m = -1"));
+  bad = {};
+  bad.joint_weights = {1, 2};
+  EXPECT_THAT(message([&] { DockingPoseSolver(reference_chain(), nullptr, bad); }),
+              HasSubstr("joint_weights = 2 entries"));
+  // Undefined plane basis and NaN offsets are refused before any solve.
+  EXPECT_THAT(message([] { ApproachDirection::FromDegrees(180, 90); }), HasSubstr("pitch_deg"));
+  EXPECT_THAT(message([] { ApproachDirection(std::nan(""), 0); }), HasSubstr("heading"));
+  EXPECT_THAT(message([&] {
+                ApproachPath(ApproachDirection::FromDegrees(180, 0), std::nan(""), 0, reference_point());
+              }),
+              HasSubstr("u = nan"));
+}
+
+}  // namespace
+}  // namespace dockplan::solver
