@@ -1,10 +1,12 @@
-# planner: studies, dockability analysis, regions, optimal approach path, result files, figures.
-# Never includes a DDS header.
+# planner: studies, dockability analysis, regions, optimal approach path, result files, figures,
+# the analysis cache. Never includes a DDS header.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of model files and cache keys
 dockplan_module(planner
   DEPENDS
     dockplan::solver
+    nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS
     CGAL::CGAL
     yaml-cpp
-    nlohmann_json::nlohmann_json
+    OpenSSL::Crypto
     Threads::Threads)

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "dockplan/solver/synchronized_profile.hpp"
+
 namespace dockplan::planner {
 namespace {
 
@@ -56,18 +58,13 @@ TransferTime::TransferTime(const solver::JointVector& velocity,
   }
 }
 
-// Rest-to-rest minimum time of one joint (closed form of the bang-coast-bang profile): a
-// trapezoid when the cruise speed is reached (|dq| >= v²/a), else a triangle. Written here because
-// solver/synchronized_profile.hpp (issue 5) did not exist yet when this was written; any longer
-// duration is feasible for the other joints, so synchronising them to the slowest keeps t_AP the
-// maximum of these times.
+// Rest-to-rest minimum time of one joint from the analytic synchronized profile (issue 5). Any
+// longer duration is feasible for a joint, so synchronising all joints to the slowest keeps t_AP
+// the largest of these times.
 double TransferTime::joint_time(int joint, double dq) const {
-  const double distance = std::abs(dq);
   const double v = velocity_[joint];
-  if (!acceleration_aware_) return distance / v;
-  const double a = acceleration_[joint];
-  if (distance >= v * v / a) return distance / v + v / a;
-  return 2.0 * std::sqrt(distance / a);
+  if (!acceleration_aware_) return std::abs(dq) / v;
+  return solver::minimum_joint_time(0.0, 0.0, dq, v, acceleration_[joint]);
 }
 
 double TransferTime::operator()(const solver::JointVector& q_from,

@@ -12,8 +12,8 @@ namespace dockplan::planner {
 
 /// How long the arm needs from one pose to another: t_AP = max_i t_i(|Δq_i|), with t_i either
 /// |Δq_i| / q̇max_i (infinite acceleration, the paper's) or the rest-to-rest time-optimal motion
-/// under q̇max_i and q̈max_i (all joints synchronised to the slowest). Continuous joints move the
-/// short way round.
+/// under q̇max_i and q̈max_i (solver::minimum_joint_time, the analytic synchronized profile: all
+/// joints stretched to the slowest). Continuous joints move the short way round.
 class TransferTime {
  public:
   /// Limits from the chain; acceleration_aware selects the rest-to-rest profile.

@@ -1,0 +1,84 @@
+// dockplan analyze: the dockability analysis of a study on a model, written to a folder
+// (analysis.json, summary.txt, SVG figures), cached by content hash.
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "command.hpp"
+#include "dockplan/planner/analysis_cache.hpp"
+#include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/planner/dockability_analysis.hpp"
+#include "dockplan/planner/study.hpp"
+#include "dockplan/solver/clearance.hpp"
+#include "dockplan/solver/kinematic_chain.hpp"
+#include "model_paths.hpp"
+
+namespace dockplan::apps {
+namespace {
+
+struct AnalyzeArgs {
+  std::string model = default_model();
+  std::string study = default_study("quick");
+  std::string out = "dockplan-out";
+  int threads = 0;
+  bool no_cache = false;
+  bool quiet = false;
+};
+
+int run_analyze(const AnalyzeArgs& args) {
+  const auto started = std::chrono::steady_clock::now();
+  const planner::Study study = planner::load_study(args.study);
+  const planner::ModelFiles files = planner::find_model_files(args.model);
+  planner::AnalysisOptions options;
+  options.threads = args.threads;
+  if (!args.quiet) options.progress = [](std::string_view line) { std::cerr << "analyze: " << line << "\n"; };
+
+  const planner::AnalysisCache cache;
+  const std::string key = planner::analysis_cache_key(files, study, options);
+  if (!args.no_cache && cache.restore(key, args.out)) {
+    std::cerr << "analyze: reused the cached result " << key.substr(0, 16) << " from " << cache.root().string()
+              << " (--no-cache recomputes)\n";
+  } else {
+    const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf);
+    std::optional<solver::ClearanceModel> clearance;
+    if (study.collision_checking) clearance = solver::ClearanceModel::Load(chain, files.urdf);
+    planner::Analysis analysis = planner::analyze(chain, clearance ? &*clearance : nullptr, study, options);
+    analysis.model_sha256 = planner::file_sha256(files.urdf);
+    analysis.limits_sha256 = files.joint_limits.empty() ? "" : planner::file_sha256(files.joint_limits);
+    const auto names = planner::write_analysis_files(analysis, args.out);
+    if (!cache.store(key, args.out, names)) {
+      std::cerr << "analyze: warning: could not store the result in the cache " << cache.root().string() << "\n";
+    }
+  }
+  std::ifstream summary(std::filesystem::path(args.out) / "summary.txt");
+  std::cout << summary.rdbuf();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::cout << "\nwrote " << args.out << "/{analysis.json, summary.txt, dockability.svg, direction_*.svg} in "
+            << seconds << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_analyze_command(CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "analyze", "Dockability analysis of a study: metric, regions, optimal approach paths, figures");
+  sub->add_option("--model", args->model, "URDF file (limits and SRDF beside it)")->capture_default_str();
+  sub->add_option("--study", args->study, "Study YAML")->capture_default_str();
+  sub->add_option("--out", args->out, "Output folder")->capture_default_str();
+  sub->add_option("--threads", args->threads, "Worker threads (0: every core); the result does not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--no-cache", args->no_cache, "Recompute even when a cached result exists");
+  sub->add_flag("--quiet", args->quiet, "No progress on stderr");
+  return {sub, [args]() { return run_analyze(*args); }};
+}
+
+}  // namespace dockplan::apps

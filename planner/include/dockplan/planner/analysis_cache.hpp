@@ -1,0 +1,55 @@
+#pragma once
+// A content-addressed cache of analysis results (issue 4, item 9): a second run with the same
+// model (URDF, limits, SRDF), study and result-changing options reuses the files of the first.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dockplan/planner/dockability_analysis.hpp"
+#include "dockplan/planner/study.hpp"
+
+namespace dockplan::planner {
+
+/// The files a model is made of. joint_limits and srdf are empty when the model has none.
+struct ModelFiles {
+  std::filesystem::path urdf;
+  std::filesystem::path joint_limits;  ///< solver::find_joint_limits_yaml(urdf)
+  std::filesystem::path srdf;          ///< <stem>.srdf beside the URDF, when it exists
+};
+
+/// The model files that belong to urdf. Throws std::runtime_error when urdf does not exist.
+ModelFiles find_model_files(const std::filesystem::path& urdf);
+
+/// SHA-256 (OpenSSL) of bytes, lower-case hex.
+std::string sha256_hex(std::string_view bytes);
+/// SHA-256 of a file's bytes; throws std::runtime_error naming the file when it cannot be read.
+std::string file_sha256(const std::filesystem::path& path);
+
+/// Hash of everything an analysis result depends on: the bytes of every model file, the study in
+/// its canonical SI form (study_to_json), the options that change results (seed spacing,
+/// sweeps) and the algorithm's version. Thread count and progress do not enter.
+std::string analysis_cache_key(const ModelFiles& model, const Study& study, const AnalysisOptions& options);
+
+/// Cached result files, one folder per key under root.
+class AnalysisCache {
+ public:
+  /// root [default_root()].
+  explicit AnalysisCache(std::filesystem::path root = default_root());
+  /// $XDG_CACHE_HOME/dockplan, else $HOME/.cache/dockplan, else ./.dockplan-cache.
+  static std::filesystem::path default_root();
+
+  const std::filesystem::path& root() const { return root_; }
+  /// Copies the files cached under key into out_dir; false (and nothing copied) on a miss.
+  bool restore(const std::string& key, const std::filesystem::path& out_dir) const;
+  /// Copies names from out_dir into the cache under key (atomically: a folder renamed into
+  /// place). Failures to write the cache are reported by the return value, never thrown: a
+  /// cache is an optimisation.
+  bool store(const std::string& key, const std::filesystem::path& out_dir, const std::vector<std::string>& names) const;
+
+ private:
+  std::filesystem::path root_;
+};
+
+}  // namespace dockplan::planner

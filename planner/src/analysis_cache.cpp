@@ -1,0 +1,126 @@
+#include "dockplan/planner/analysis_cache.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <openssl/evp.h>
+#include <unistd.h>
+
+#include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/solver/joint_limits_yaml.hpp"
+
+namespace dockplan::planner {
+namespace {
+
+// Bump when the analysis computes something different from the same inputs.
+constexpr const char* kAlgorithmVersion = "dockplan-analysis-algorithm-1";
+constexpr const char* kManifest = "files.txt";
+
+std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+}  // namespace
+
+ModelFiles find_model_files(const std::filesystem::path& urdf) {
+  if (!std::filesystem::is_regular_file(urdf)) throw std::runtime_error(urdf.string() + ": no such URDF file");
+  ModelFiles files;
+  files.urdf = urdf;
+  if (auto limits = solver::find_joint_limits_yaml(urdf)) files.joint_limits = *limits;
+  auto srdf = urdf;
+  srdf.replace_extension(".srdf");
+  if (std::filesystem::is_regular_file(srdf)) files.srdf = srdf;
+  return files;
+}
+
+std::string sha256_hex(std::string_view bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1) {
+    throw std::runtime_error("SHA-256 failed (OpenSSL EVP_Digest)");
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int k = 0; k < length; ++k) {
+    hex += kHex[digest[k] >> 4];
+    hex += kHex[digest[k] & 15];
+  }
+  return hex;
+}
+
+std::string file_sha256(const std::filesystem::path& path) { return sha256_hex(read_bytes(path)); }
+
+std::string analysis_cache_key(const ModelFiles& model, const Study& study, const AnalysisOptions& options) {
+  const nlohmann::json inputs = {
+      {"algorithm", kAlgorithmVersion},
+      {"format", kAnalysisFormat},
+      {"urdf", file_sha256(model.urdf)},
+      {"joint_limits", model.joint_limits.empty() ? "" : file_sha256(model.joint_limits)},
+      {"srdf", model.srdf.empty() ? "" : file_sha256(model.srdf)},
+      {"study", study_to_json(study)},
+      {"seed_spacing_m", options.seed_spacing_m},
+      {"max_sweeps", options.max_sweeps}};
+  return sha256_hex(inputs.dump());
+}
+
+AnalysisCache::AnalysisCache(std::filesystem::path root) : root_(std::move(root)) {}
+
+std::filesystem::path AnalysisCache::default_root() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
+    return std::filesystem::path(xdg) / "dockplan";
+  }
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    return std::filesystem::path(home) / ".cache" / "dockplan";
+  }
+  return ".dockplan-cache";
+}
+
+bool AnalysisCache::restore(const std::string& key, const std::filesystem::path& out_dir) const {
+  const auto folder = root_ / key;
+  std::ifstream manifest(folder / kManifest);
+  if (!manifest) return false;
+  std::vector<std::string> names;
+  for (std::string name; std::getline(manifest, name);) {
+    if (name.empty()) continue;
+    if (!std::filesystem::is_regular_file(folder / name)) return false;
+    names.push_back(name);
+  }
+  if (names.empty()) return false;
+  std::filesystem::create_directories(out_dir);
+  for (const auto& name : names) {
+    std::filesystem::copy_file(folder / name, out_dir / name, std::filesystem::copy_options::overwrite_existing);
+  }
+  return true;
+}
+
+bool AnalysisCache::store(const std::string& key, const std::filesystem::path& out_dir,
+                          const std::vector<std::string>& names) const {
+  std::error_code error;
+  const auto folder = root_ / key;
+  const auto staging = root_ / (key + ".tmp-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(staging, error);
+  std::filesystem::create_directories(staging, error);
+  if (error) return false;
+  std::ofstream manifest(staging / kManifest);
+  for (const auto& name : names) {
+    std::filesystem::copy_file(out_dir / name, staging / name, std::filesystem::copy_options::overwrite_existing, error);
+    if (error) break;
+    manifest << name << "\n";
+  }
+  manifest.close();
+  if (!error && manifest) {
+    std::filesystem::remove_all(folder, error);
+    std::filesystem::rename(staging, folder, error);
+  }
+  if (error) std::filesystem::remove_all(staging, error);
+  return !error && std::filesystem::exists(folder / kManifest);
+}
+
+}  // namespace dockplan::planner

@@ -1,0 +1,107 @@
+#include "dockplan/planner/analysis_files.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace dockplan::planner {
+namespace {
+
+std::string fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return "n/a";
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string optimal_cells(const std::optional<OptimalPath>& o) {
+  char buffer[96];
+  if (!o) {
+    std::snprintf(buffer, sizeof buffer, "%-16s %7s %8s", "-", "-", "-");
+  } else {
+    char centre[48];
+    std::snprintf(centre, sizeof centre, "(%.3f,%.3f)", o->u_m, o->v_m);
+    std::snprintf(buffer, sizeof buffer, "%-16s %7.3f %8.3f", centre, o->radius_m, o->guaranteed_offset_m);
+  }
+  return buffer;
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+}  // namespace
+
+std::string summary_text(const Analysis& analysis) {
+  const Study& s = analysis.study;
+  std::ostringstream out;
+  out << "dockplan analysis: model " << analysis.model_name << " (URDF sha256 " << analysis.model_sha256.substr(0, 12)
+      << "), study " << s.name << "\n";
+  out << "grid " << s.grid.n << " x " << s.grid.n << " paths per direction, offsets -" << s.grid.extent_m << " .. +"
+      << s.grid.extent_m << " m, step " << s.grid.step_m << " m; d_th " << s.d_th_m << " m, v_th " << s.v_th_mps
+      << " m/s\n";
+  out << "orientation " << (s.mode == solver::OrientationMode::kFull ? "full" : "axis") << ", collision checking "
+      << (s.collision_checking ? "on (clearance " + fixed(s.clearance_m, 3) + " m)" : std::string("off"))
+      << ", branch policy " << to_string(s.branch_policy) << ", t_AP "
+      << (s.acceleration_aware ? "rest-to-rest under acceleration limits" : "velocity limits only") << "\n\n";
+  char line[320];
+  std::snprintf(line, sizeof line, "%7s %6s %8s %6s %6s %7s | %-16s %7s %8s | %-16s %7s %8s | %8s\n", "heading",
+                "pitch", "feasible", "poses", "Q", "max m", "MEC centre", "r", "offset", "inscribed centre", "r",
+                "offset", "spearman");
+  out << line;
+  std::snprintf(line, sizeof line, "%7s %6s %8s %6s %6s %7s | %-16s %7s %8s | %-16s %7s %8s | %8s\n", "deg", "deg",
+                "paths", "", "paths", "m/s", "(u,v) m", "m", "m", "(u,v) m", "m", "m", "manip~m");
+  out << line;
+  for (const auto& d : analysis.directions) {
+    double top = 0.0;
+    for (double m : d.metric_mps) {
+      if (std::isfinite(m)) top = std::max(top, m);
+    }
+    std::snprintf(line, sizeof line, "%7g %6g %8d %6zu %6d %7.3f | %s | %s | %8s\n", d.direction.heading_deg,
+                  d.direction.pitch_deg, d.feasible.count, d.poses.size(), d.guaranteed.count, top,
+                  optimal_cells(d.mec).c_str(), optimal_cells(d.inscribed).c_str(),
+                  fixed(d.manipulability_spearman, 3).c_str());
+    out << line;
+  }
+  out << "\nfeasible: paths with a docking pose; Q: guaranteed region m >= v_th; offset: guaranteed offset, the\n"
+         "distance from the centre to the nearest path not in Q (0 when the centre is not in Q); MEC: the\n"
+         "paper's minimal enclosing circle of Q; inscribed: the largest circle inside Q; spearman: rank\n"
+         "correlation of the nominal pose's manipulability with m over feasible paths.\n";
+  return out.str();
+}
+
+std::string direction_figure_name(const StudyDirection& direction) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "direction_%g_%g.svg", direction.heading_deg, direction.pitch_deg);
+  return buffer;
+}
+
+std::vector<std::string> write_analysis_files(const Analysis& analysis, const std::filesystem::path& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw std::runtime_error(dir.string() + ": cannot create directory: " + error.message());
+  std::vector<std::string> names;
+  {
+    const auto path = dir / "analysis.json";
+    std::ofstream out(path, std::ios::binary);
+    write_analysis_json(analysis, out);
+    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+    names.push_back("analysis.json");
+  }
+  write_file(dir / "summary.txt", summary_text(analysis));
+  names.push_back("summary.txt");
+  write_file(dir / "dockability.svg", dockability_svg(analysis));
+  names.push_back("dockability.svg");
+  for (std::size_t d = 0; d < analysis.directions.size(); ++d) {
+    const std::string name = direction_figure_name(analysis.directions[d].direction);
+    write_file(dir / name, direction_svg(analysis, d));
+    names.push_back(name);
+  }
+  return names;
+}
+
+}  // namespace dockplan::planner

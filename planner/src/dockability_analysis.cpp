@@ -1,0 +1,372 @@
+#include "dockplan/planner/dockability_analysis.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+
+#include "dockplan/planner/approach_region.hpp"
+#include "dockplan/planner/dockability_metric.hpp"
+#include "dockplan/planner/optimal_approach_path.hpp"
+#include "dockplan/solver/docking_pose.hpp"
+#include "parallel_for.hpp"
+
+namespace dockplan::planner {
+namespace {
+
+using solver::DockingPose;
+using solver::JointVector;
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+// Two poses of one path closer than this (largest joint difference) are the same pose.
+constexpr double kDuplicateRad = 1e-5;
+// A neighbour's pose this close (largest joint difference) to a pose a path already has is on
+// that branch: seeding from it again would only find the same pose.
+constexpr double kSameBranchRad = 0.15;
+
+// Poses found so far for one path, each with the sweep that found it.
+struct PathState {
+  std::vector<DockingPose> poses;
+  std::vector<int> sweep;
+};
+
+struct DirectionWork {
+  solver::ApproachDirection direction{0.0, 0.0};
+  std::vector<char> in_reach;  // path within the chain's reach sphere
+  std::vector<PathState> paths;
+};
+
+class JointDistance {
+ public:
+  explicit JointDistance(const solver::KinematicChain& chain) {
+    for (const auto& joint : chain.joints()) wraps_.push_back(joint.type == solver::JointType::kContinuous);
+  }
+  // Largest joint difference (continuous joints the short way round).
+  double operator()(const JointVector& a, const JointVector& b) const {
+    double d = 0.0;
+    for (int i = 0; i < a.size(); ++i) {
+      double diff = std::abs(a[i] - b[i]);
+      if (wraps_[static_cast<std::size_t>(i)]) {
+        diff = std::fmod(diff, 2.0 * std::numbers::pi);
+        diff = std::min(diff, 2.0 * std::numbers::pi - diff);
+      }
+      d = std::max(d, diff);
+    }
+    return d;
+  }
+
+ private:
+  std::vector<bool> wraps_;
+};
+
+// An upper bound on the distance from the first joint's origin to the tip over every
+// configuration: the sum of the rigid offsets after it (triangle inequality) plus prismatic
+// travel. Paths that pass farther from that origin have no docking pose.
+double reach_bound(const solver::KinematicChain& chain) {
+  double bound = chain.X_LT().translation().norm();
+  for (int i = 0; i < chain.dof(); ++i) {
+    const auto& joint = chain.joint(i);
+    if (i > 0) bound += joint.X_PJ.translation().norm();
+    if (joint.is_prismatic()) bound += std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper));
+  }
+  return bound;
+}
+
+class Analyzer {
+ public:
+  Analyzer(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
+           const Study& study, const AnalysisOptions& options)
+      : chain_(chain),
+        study_(study),
+        options_(options),
+        solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study)),
+        distance_(chain),
+        p_DR_(chain.X_R_fixed(study.reference_link).translation()),
+        origin_(chain.joint(0).X_PJ.translation()),
+        reach_(reach_bound(chain)),
+        started_(std::chrono::steady_clock::now()) {
+    if (study.collision_checking && clearance == nullptr) {
+      throw std::invalid_argument("analyze: the study checks collisions but no ClearanceModel was given");
+    }
+  }
+
+  Analysis run() {
+    const int n = study_.grid.n;
+    work_.resize(study_.directions.size());
+    for (std::size_t d = 0; d < work_.size(); ++d) prepare(d);
+
+    // Multi-start on a coarse sub-grid of every direction, all shared out at once.
+    const int stride = std::max(1, static_cast<int>(std::lround(options_.seed_spacing_m / study_.grid.step_m)));
+    std::vector<std::pair<int, int>> coarse;
+    for (std::size_t d = 0; d < work_.size(); ++d) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          const bool on_sub_grid = (i % stride == 0 || i == n - 1) && (j % stride == 0 || j == n - 1);
+          if (on_sub_grid && work_[d].in_reach[static_cast<std::size_t>(i * n + j)]) {
+            coarse.emplace_back(static_cast<int>(d), i * n + j);
+          }
+        }
+      }
+    }
+    std::atomic<int> done{0};
+    internal::parallel_for(static_cast<int>(coarse.size()), options_.threads, [&](int index) {
+      const auto [d, k] = coarse[static_cast<std::size_t>(index)];
+      PathState& state = work_[static_cast<std::size_t>(d)].paths[static_cast<std::size_t>(k)];
+      for (auto& pose : solver_.solve_all(path(static_cast<std::size_t>(d), k)).poses) add(state, pose, 0);
+      const int finished = ++done;
+      if (finished % std::max(1, static_cast<int>(coarse.size()) / 10) == 0) {
+        report("multi-start seeds: " + std::to_string(finished) + "/" + std::to_string(coarse.size()) + " paths");
+      }
+    });
+
+    Analysis analysis;
+    analysis.model_name = chain_.model_name();
+    for (const auto& joint : chain_.joints()) analysis.joint_names.push_back(joint.name);
+    analysis.study = study_;
+    analysis.directions.resize(work_.size());
+    std::atomic<int> directions_done{0};
+    internal::parallel_for(static_cast<int>(work_.size()), options_.threads, [&](int d) {
+      continue_over_grid(static_cast<std::size_t>(d));
+      DirectionAnalysis& out = analysis.directions[static_cast<std::size_t>(d)];
+      collect(static_cast<std::size_t>(d), &out);
+      evaluate_direction(study_, chain_, &out);
+      work_[static_cast<std::size_t>(d)].paths = {};  // free the working copy
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "direction %d/%zu (heading %g deg, pitch %g deg): %d feasible, %d guaranteed paths",
+                    ++directions_done, work_.size(), out.direction.heading_deg, out.direction.pitch_deg,
+                    out.feasible.count, out.guaranteed.count);
+      report(line);
+    });
+    return analysis;
+  }
+
+ private:
+  static solver::DockingPoseOptions solver_options(const solver::KinematicChain& chain, const Study& study) {
+    solver::DockingPoseOptions options;
+    options.mode = study.mode;
+    options.roll_rad = study.vehicle_roll_rad;
+    options.clearance_m = study.clearance_m;
+    // With as many equations as unknowns (q and s) the docking poses are isolated points, which
+    // the multi-start LM finds; a constrained re-solve of a pose outside the limits or in
+    // collision cannot move it. Ipopt only pays where the solution set is a continuum.
+    const int equations = study.mode == solver::OrientationMode::kFull ? 6 : 5;
+    if (chain.dof() + 1 <= equations) options.constrained_attempts = 0;
+    return options;
+  }
+
+  void prepare(std::size_t d) {
+    const int n = study_.grid.n;
+    DirectionWork& w = work_[d];
+    const StudyDirection& sd = study_.directions[d];
+    w.direction = solver::ApproachDirection(sd.heading_deg * kDegree, sd.pitch_deg * kDegree);
+    w.in_reach.assign(static_cast<std::size_t>(n * n), 0);
+    w.paths.assign(static_cast<std::size_t>(n * n), {});
+    for (int k = 0; k < n * n; ++k) {
+      const Eigen::Vector3d r = origin_ - path(d, k).p_DP();
+      const double off_line = (r - r.dot(w.direction.d()) * w.direction.d()).norm();
+      w.in_reach[static_cast<std::size_t>(k)] = off_line <= reach_ + 1e-9;
+    }
+  }
+
+  solver::ApproachPath path(std::size_t d, int k) const {
+    const int n = study_.grid.n;
+    return solver::ApproachPath(work_[d].direction, study_.grid.offset(k / n), study_.grid.offset(k % n), p_DR_);
+  }
+
+  // Adds pose unless the path has it already; true when it was new.
+  bool add(PathState& state, const DockingPose& pose, int sweep) const {
+    for (const auto& known : state.poses) {
+      if (distance_(known.q, pose.q) < kDuplicateRad) return false;
+    }
+    state.poses.push_back(pose);
+    state.sweep.push_back(sweep);
+    return true;
+  }
+
+  // Seeds every path from its neighbours' poses, sweeping forward and backward in raster order
+  // until a sweep finds nothing new.
+  void continue_over_grid(std::size_t d) {
+    const int n = study_.grid.n;
+    DirectionWork& w = work_[d];
+    std::vector<JointVector> seeds;
+    seeds.reserve(64);
+    for (int sweep = 0; sweep < options_.max_sweeps; ++sweep) {
+      bool changed = false;
+      for (int step = 0; step < n * n; ++step) {
+        const int k = sweep % 2 == 0 ? step : n * n - 1 - step;
+        if (!w.in_reach[static_cast<std::size_t>(k)]) continue;
+        PathState& state = w.paths[static_cast<std::size_t>(k)];
+        gather_seeds(w, k, sweep, &seeds);
+        if (seeds.empty()) continue;
+        for (const auto& pose : solver_.solve_from(path(d, k), seeds)) changed |= add(state, pose, sweep);
+      }
+      if (!changed) break;
+    }
+  }
+
+  // Neighbours' poses found since this path last looked (the previous sweep or this one) that lie
+  // on no branch the path already has, one per branch.
+  void gather_seeds(const DirectionWork& w, int k, int sweep, std::vector<JointVector>* seeds) const {
+    static constexpr int kOrder[8][2] = {{0, -1}, {-1, 0}, {0, 1}, {1, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+    const int n = study_.grid.n;
+    const int i = k / n, j = k % n;
+    const PathState& own = w.paths[static_cast<std::size_t>(k)];
+    seeds->clear();
+    for (const auto& [di, dj] : kOrder) {
+      const int a = i + di, b = j + dj;
+      if (a < 0 || b < 0 || a >= n || b >= n) continue;
+      const PathState& other = w.paths[static_cast<std::size_t>(a * n + b)];
+      for (std::size_t p = 0; p < other.poses.size(); ++p) {
+        if (other.sweep[p] < sweep - 1) continue;
+        const JointVector& q = other.poses[p].q;
+        auto near = [&](const JointVector& x) { return distance_(x, q) < kSameBranchRad; };
+        if (std::any_of(own.poses.begin(), own.poses.end(), [&](const DockingPose& x) { return near(x.q); })) continue;
+        if (std::any_of(seeds->begin(), seeds->end(), near)) continue;
+        seeds->push_back(q);
+      }
+    }
+  }
+
+  void collect(std::size_t d, DirectionAnalysis* out) const {
+    const int n = study_.grid.n;
+    const DirectionWork& w = work_[d];
+    out->direction = study_.directions[d];
+    out->offsets_m.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) out->offsets_m[static_cast<std::size_t>(k)] = study_.grid.offset(k);
+    out->pose_count.assign(static_cast<std::size_t>(n * n), 0);
+    out->first_pose.assign(static_cast<std::size_t>(n * n + 1), 0);
+    for (int k = 0; k < n * n; ++k) {
+      std::vector<DockingPose> poses = w.paths[static_cast<std::size_t>(k)].poses;
+      // Canonical order, whichever seed found a pose first.
+      std::sort(poses.begin(), poses.end(), [](const DockingPose& a, const DockingPose& b) {
+        return std::lexicographical_compare(a.q.data(), a.q.data() + a.q.size(), b.q.data(), b.q.data() + b.q.size());
+      });
+      out->first_pose[static_cast<std::size_t>(k)] = static_cast<int>(out->poses.size());
+      out->pose_count[static_cast<std::size_t>(k)] = static_cast<int>(poses.size());
+      for (const auto& pose : poses) {
+        out->poses.push_back({k / n, k % n, pose.s_m, pose.q, pose.clearance_m, manipulability(chain_, pose.q)});
+      }
+    }
+    out->first_pose[static_cast<std::size_t>(n * n)] = static_cast<int>(out->poses.size());
+  }
+
+  void report(const std::string& line) {
+    if (!options_.progress) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    char prefix[32];
+    std::snprintf(prefix, sizeof prefix, "[%6.2f s] ", s);
+    const std::lock_guard lock(progress_mutex_);
+    options_.progress(prefix + line);
+  }
+
+  const solver::KinematicChain& chain_;
+  const Study& study_;
+  const AnalysisOptions& options_;
+  solver::DockingPoseSolver solver_;
+  JointDistance distance_;
+  Eigen::Vector3d p_DR_;
+  Eigen::Vector3d origin_;
+  double reach_;
+  std::chrono::steady_clock::time_point started_;
+  std::vector<DirectionWork> work_;
+  std::mutex progress_mutex_;
+};
+
+std::vector<double> ranks(std::span<const double> x) {
+  std::vector<std::size_t> order(x.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  std::vector<double> rank(x.size());
+  for (std::size_t start = 0; start < order.size();) {
+    std::size_t end = start;
+    while (end + 1 < order.size() && x[order[end + 1]] == x[order[start]]) ++end;
+    const double average = 0.5 * static_cast<double>(start + end) + 1.0;
+    for (std::size_t k = start; k <= end; ++k) rank[order[k]] = average;
+    start = end + 1;
+  }
+  return rank;
+}
+
+}  // namespace
+
+double manipulability(const solver::KinematicChain& chain, const JointVector& q) {
+  solver::Jacobian J(6, chain.dof());
+  chain.jacobian(q.data(), &J);
+  const double det = chain.dof() < 6 ? (J.transpose() * J).determinant() : (J * J.transpose()).determinant();
+  return std::sqrt(std::max(0.0, det));
+}
+
+double spearman(std::span<const double> x, std::span<const double> y) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (x.size() != y.size() || x.size() < 2) return nan;
+  const auto rx = ranks(x), ry = ranks(y);
+  const double mean = 0.5 * static_cast<double>(x.size() + 1);
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sxy += (rx[k] - mean) * (ry[k] - mean);
+    sxx += (rx[k] - mean) * (rx[k] - mean);
+    syy += (ry[k] - mean) * (ry[k] - mean);
+  }
+  if (sxx == 0.0 || syy == 0.0) return nan;
+  return sxy / std::sqrt(sxx * syy);
+}
+
+void evaluate_direction(const Study& study, const solver::KinematicChain& chain, DirectionAnalysis* direction) {
+  const int n = study.grid.n;
+  const auto size = static_cast<std::size_t>(n * n);
+  std::vector<JointVector> q;
+  q.reserve(direction->poses.size());
+  for (const auto& pose : direction->poses) q.push_back(pose.q);
+  const TransferTime transfer(chain, study.acceleration_aware);
+  const PoseGridView all{n, direction->first_pose, q};
+
+  if (study.branch_policy == BranchPolicy::kBest) {
+    MetricResult metric = dockability_metric(all, study.grid.step_m, study.d_th_m, transfer);
+    direction->metric_mps = std::move(metric.metric_mps);
+    direction->best_pose = std::move(metric.best_pose);
+  } else {
+    const JointVector mid = 0.5 * (chain.lower_limits() + chain.upper_limits());
+    const std::vector<int> chosen = select_continuous_branch(all, mid, transfer);
+    std::vector<int> first(size + 1, 0);
+    std::vector<JointVector> one;
+    for (std::size_t k = 0; k < size; ++k) {
+      first[k] = static_cast<int>(one.size());
+      if (chosen[k] >= 0) one.push_back(q[static_cast<std::size_t>(chosen[k])]);
+    }
+    first[size] = static_cast<int>(one.size());
+    MetricResult metric = dockability_metric({n, first, one}, study.grid.step_m, study.d_th_m, transfer);
+    direction->metric_mps = std::move(metric.metric_mps);
+    direction->best_pose = chosen;
+  }
+
+  std::vector<char> feasible(size), guaranteed(size);
+  std::vector<double> manip, metric;
+  for (std::size_t k = 0; k < size; ++k) {
+    feasible[k] = direction->best_pose[k] >= 0;
+    guaranteed[k] = feasible[k] && direction->metric_mps[k] >= study.v_th_mps;
+    if (feasible[k]) {
+      manip.push_back(direction->poses[static_cast<std::size_t>(direction->best_pose[k])].manipulability);
+      metric.push_back(direction->metric_mps[k]);
+    }
+  }
+  direction->feasible = label_regions(feasible, direction->offsets_m);
+  direction->guaranteed = label_regions(guaranteed, direction->offsets_m);
+  const OptimalPaths optimal = optimal_approach_paths(guaranteed, study.grid);
+  direction->mec = optimal.mec;
+  direction->inscribed = optimal.inscribed;
+  direction->manipulability_spearman = spearman(manip, metric);
+}
+
+Analysis analyze(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
+                 const Study& study, const AnalysisOptions& options) {
+  Analyzer analyzer(chain, clearance, study, options);
+  return analyzer.run();
+}
+
+}  // namespace dockplan::planner
