@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -70,8 +71,15 @@ double analytic_ns(const solver::MotionLimits& limits, const solver::MotionInput
   return ns / kRepeats;
 }
 
+// CPU time of this thread, ms: on a shared machine wall time also counts other processes' turns.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 struct PointToPoint {
-  std::vector<double> gaps, ipopt_ms, analytic;
+  std::vector<double> gaps, ipopt_ms, ipopt_cpu_ms, analytic;
   int limits_ok = 0;
   int failures = 0;
 };
@@ -91,7 +99,10 @@ PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLim
     solver::SynchronizedProfile profile;
     out.analytic.push_back(analytic_ns(limits, input, &profile));
     solver::MotionOutput result;
-    if (motion.solve(input, &result) != solver::MotionResult::kOk) {
+    const double cpu_start = thread_cpu_ms();
+    const solver::MotionResult code = motion.solve(input, &result);
+    out.ipopt_cpu_ms.push_back(thread_cpu_ms() - cpu_start);
+    if (code != solver::MotionResult::kOk) {
       ++out.failures;
       std::fprintf(stderr, "case %d: %s\n", c, result.message.c_str());
       continue;
@@ -192,6 +203,8 @@ int run(const BenchArgs& args) {
       {"gap_max", max_of(p2p.gaps)},
       {"ipopt_median_ms", percentile(p2p.ipopt_ms, 50)},
       {"ipopt_p99_ms", percentile(p2p.ipopt_ms, 99)},
+      {"ipopt_median_cpu_ms", percentile(p2p.ipopt_cpu_ms, 50)},
+      {"ipopt_p99_cpu_ms", percentile(p2p.ipopt_cpu_ms, 99)},
       {"analytic_median_ns", percentile(p2p.analytic, 50)},
       {"analytic_p99_ns", percentile(p2p.analytic, 99)},
       {"interception",
@@ -215,8 +228,9 @@ int run(const BenchArgs& args) {
   std::printf("  gap (T_ipopt - T*)/T*: min %.3e  median %.3e  p99 %.3e  max %.3e\n",
               min_of(p2p.gaps), percentile(p2p.gaps, 50), percentile(p2p.gaps, 99),
               max_of(p2p.gaps));
-  std::printf("  Ipopt solve:    median %.3f ms  p99 %.3f ms\n", percentile(p2p.ipopt_ms, 50),
-              percentile(p2p.ipopt_ms, 99));
+  std::printf("  Ipopt solve:    median %.3f ms  p99 %.3f ms (thread CPU: median %.3f ms, p99 "
+              "%.3f ms)\n", percentile(p2p.ipopt_ms, 50), percentile(p2p.ipopt_ms, 99),
+              percentile(p2p.ipopt_cpu_ms, 50), percentile(p2p.ipopt_cpu_ms, 99));
   std::printf("  analytic solve: median %.1f ns  p99 %.1f ns\n", percentile(p2p.analytic, 50),
               percentile(p2p.analytic, 99));
   std::printf("interception, %d drifting-vehicle cases: %d within 1 mm / 1 mrad (%d without "

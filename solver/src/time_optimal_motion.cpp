@@ -1,5 +1,6 @@
 #include "dockplan/solver/time_optimal_motion.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <utility>
@@ -85,6 +86,15 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
     char text[96];
     std::snprintf(text, sizeof text, "Ipopt did not converge (status %d after %d iterations)",
                   solution.ipopt_status, solution.iterations);
+    return fail(output, MotionResult::kSolverFailed, text);
+  }
+  JointVector q_end(n), v_end(n);
+  output->trajectory.sample(output->trajectory.duration(), q_end.data(), v_end.data(), nullptr);
+  const double miss = std::max((q_end - input.qf).cwiseAbs().maxCoeff(),
+                               (v_end - vf).cwiseAbs().maxCoeff());
+  if (miss > 1e-6) {
+    char text[96];
+    std::snprintf(text, sizeof text, "the solution ends %.3g away from the target state", miss);
     return fail(output, MotionResult::kSolverFailed, text);
   }
   if (!output->limits.ok) {

@@ -4,5 +4,6 @@ dockplan_test(motion_test
     time_optimal_motion_test.cpp
     interception_test.cpp
     motion_input_test.cpp
+    preparation_motion_test.cpp
   DEPENDS dockplan::solver
   LABELS motion)

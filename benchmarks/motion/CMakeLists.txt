@@ -1,0 +1,1 @@
+dockplan_benchmark(motion_bench SOURCES motion_bench.cpp DEPENDS dockplan::solver)
