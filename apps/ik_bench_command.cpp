@@ -35,7 +35,44 @@ struct BenchArgs {
   int samples = 10000;
   unsigned seed = 1;
   bool json = false;
+  bool grid = false;
 };
+
+// The grid comparison of the issue: heading 180°, pitch 0°, full mode, no clearance, a 0.1 m grid
+// over ±1.2 m. Per path: distinct poses of solve_all against a 64-seed Ipopt multi-start (the
+// same Halton seeds, each solved by the constrained solver, de-duplicated the same way).
+nlohmann::json grid_comparison(const solver::KinematicChain& chain) {
+  solver::DockingPoseOptions options;
+  const solver::DockingPoseSolver solver(chain, nullptr, options);
+  const auto direction = solver::ApproachDirection::FromDegrees(180, 0);
+  const Eigen::Vector3d p_DR = chain.X_R_fixed("base_link").translation();
+  int paths = 0, in_reach = 0, fewer = 0, ours_total = 0, ipopt_total = 0, more = 0;
+  for (int i = -12; i <= 12; ++i) {
+    for (int j = -12; j <= 12; ++j) {
+      ++paths;
+      const solver::ApproachPath path(direction, 0.1 * i, 0.1 * j, p_DR);
+      if (solver.reach_check(path) == solver::NoPoseReason::kOutOfReach) continue;
+      ++in_reach;
+      const std::size_t ours = solver.solve_all(path).poses.size();
+      std::vector<solver::DockingPose> ipopt;
+      for (const JointVector& seed : solver.seeds()) {
+        const auto pose = solver.solve_constrained(path, seed);
+        if (!pose) continue;
+        bool seen = false;
+        for (const auto& p : ipopt) seen = seen || solver.same_pose(p.q, pose->q);
+        if (!seen) ipopt.push_back(*pose);
+      }
+      ours_total += static_cast<int>(ours);
+      ipopt_total += static_cast<int>(ipopt.size());
+      fewer += ours < ipopt.size() ? 1 : 0;
+      more += ours > ipopt.size() ? 1 : 0;
+    }
+    std::fprintf(stderr, "ik-bench --grid: row %d of 25\n", i + 13);
+  }
+  return {{"grid_paths", paths},          {"grid_paths_in_reach", in_reach},
+          {"grid_poses_ours", ours_total}, {"grid_poses_ipopt64", ipopt_total},
+          {"grid_paths_fewer_than_ipopt64", fewer}, {"grid_paths_more_than_ipopt64", more}};
+}
 
 // One random reachable target: the configuration it came from and the path it defines.
 struct Target {
@@ -173,7 +210,7 @@ int run_bench(const BenchArgs& args) {
     return kdl_ik.CartToJnt(kdl_seed, goal, kdl_out) >= 0;
   });
 
-  const nlohmann::json out = {
+  nlohmann::json out = {
       {"model", chain.model_name()},
       {"samples", n},
       {"skipped_vertical", skipped},
@@ -191,6 +228,7 @@ int run_bench(const BenchArgs& args) {
       {"kdl_success_rate", kdl.rate(n)},
       {"kdl_median_us", percentile(kdl.micros, 50)},
       {"kdl_p99_us", percentile(kdl.micros, 99)}};
+  if (args.grid) out.update(grid_comparison(chain));
   if (args.json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -209,6 +247,13 @@ int run_bench(const BenchArgs& args) {
   row("pipeline cold", pipe_cold);
   row("pipeline warm", pipe_warm);
   row("KDL NR_JL cold (6-D, s fixed)", kdl);
+  if (args.grid) {
+    std::printf("grid 0.1 m over +-1.2 m, heading 180, pitch 0: %d paths in reach; poses: ours %d, "
+                "64-seed Ipopt %d; paths where ours found fewer: %d, more: %d\n",
+                out["grid_paths_in_reach"].get<int>(), out["grid_poses_ours"].get<int>(),
+                out["grid_poses_ipopt64"].get<int>(), out["grid_paths_fewer_than_ipopt64"].get<int>(),
+                out["grid_paths_more_than_ipopt64"].get<int>());
+  }
   return 0;
 }
 
@@ -220,6 +265,9 @@ Command add_ik_bench_command(CLI::App& app) {
   sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
   sub->add_option("--samples", args->samples, "Random targets")->capture_default_str();
   sub->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  sub->add_flag("--grid", args->grid,
+                "Also compare distinct poses per path with a 64-seed Ipopt multi-start on the 0.1 m "
+                "grid of heading 180, pitch 0 (slow: minutes)");
   sub->add_flag("--json", args->json, "Print JSON");
   return {sub, [args] { return run_bench(*args); }};
 }

@@ -36,7 +36,7 @@ class DockingNlp : public Ipopt::TNLP {
     n = chain_.dof() + 1;
     m = rows_ + pairs_;
     nnz_jac_g = rows_ * n + pairs_ * chain_.dof();
-    nnz_h_lag = 0;  // limited-memory Hessian
+    nnz_h_lag = n * (n + 1) / 2;  // dense lower triangle
     index_style = C_STYLE;
     return true;
   }
@@ -87,7 +87,7 @@ class DockingNlp : public Ipopt::TNLP {
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
     docking_constraints(chain_, target_, x, g, nullptr);
     if (pairs_ > 0) {
-      clearance_->pair_distances(x, &distances_);
+      clearance_->pair_distances(x, &distances_, exact_below_m());
       for (int k = 0; k < pairs_; ++k) g[rows_ + k] = distances_[k].distance_m;
     }
     return true;
@@ -120,7 +120,7 @@ class DockingNlp : public Ipopt::TNLP {
       for (Index c = 0; c < n; ++c) values[e++] = jacobian_[static_cast<std::size_t>(c * rows_ + row)];
     }
     if (pairs_ > 0) {
-      clearance_->pair_distances(x, &distances_);
+      clearance_->pair_distances(x, &distances_, exact_below_m());
       for (Index k = 0; k < pairs_; ++k, e += dof) {
         clearance_->distance_gradient(x, distances_[k], values + e);
       }
@@ -128,9 +128,39 @@ class DockingNlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index, Index*,
-              Index*, Number*) override {
-    return false;  // limited-memory quasi-Newton
+  // Hessian of the Lagrangian: the objective's is diagonal; the constraints' comes from central
+  // differences of the exact gradient Jᵀλ (2n Jacobian evaluations, ~µs), which gives Ipopt
+  // Newton steps instead of quasi-Newton ones at a small cost.
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
+              bool, Index, Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {
+      Index e = 0;
+      for (Index r = 0; r < n; ++r) {
+        for (Index c = 0; c <= r; ++c, ++e) {
+          rows[e] = r;
+          cols[e] = c;
+        }
+      }
+      return true;
+    }
+    constexpr double h = 1e-6;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof + 1, kMaxDof + 1> A(n, n);
+    JointVector xp(n), xm(n);
+    for (Index c = 0; c < n; ++c) {
+      for (Index i = 0; i < n; ++i) xp[i] = xm[i] = x[i];
+      xp[c] += h;
+      xm[c] -= h;
+      A.col(c) = (lagrangian_gradient(xp.data(), m, lambda) - lagrangian_gradient(xm.data(), m, lambda)) /
+                 (2 * h);
+    }
+    Index e = 0;
+    for (Index r = 0; r < n; ++r) {
+      for (Index c = 0; c <= r; ++c, ++e) {
+        values[e] = 0.5 * (A(r, c) + A(c, r));
+        if (r == c && r + 1 < n) values[e] += obj_factor * weights_[r] * weights_[r];
+      }
+    }
+    return true;
   }
 
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
@@ -143,6 +173,30 @@ class DockingNlp : public Ipopt::TNLP {
   }
 
  private:
+  // Σ_k λ_k ∇g_k(x): the constraints' part of the Lagrangian gradient.
+  JointVector lagrangian_gradient(const double* x, Index m, const Number* lambda) {
+    const int n = chain_.dof() + 1;
+    double g[6];
+    jacobian_.resize(static_cast<std::size_t>(rows_ * n));
+    docking_constraints(chain_, target_, x, g, jacobian_.data());
+    JointVector out = JointVector::Zero(n);
+    for (int c = 0; c < n; ++c) {
+      for (int r = 0; r < rows_; ++r) out[c] += lambda[r] * jacobian_[static_cast<std::size_t>(c * rows_ + r)];
+    }
+    if (pairs_ > 0 && m > rows_) {
+      clearance_->pair_distances(x, &distances_, exact_below_m());
+      double gradient[kMaxDof];
+      for (int k = 0; k < pairs_; ++k) {
+        clearance_->distance_gradient(x, distances_[k], gradient);
+        for (int c = 0; c + 1 < n; ++c) out[c] += lambda[rows_ + k] * gradient[c];
+      }
+    }
+    return out;
+  }
+  // Pairs farther apart than this need only their capsule bound (10x cheaper, still a lower
+  // bound with an exact derivative): they are far from active.
+  double exact_below_m() const { return clearance_m_ + 0.05; }
+
   const KinematicChain& chain_;
   const ClearanceModel* clearance_;
   const DockingTarget& target_;
@@ -160,13 +214,15 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application() {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetNumericValue("tol", 1e-10);
   app->Options()->SetNumericValue("constr_viol_tol", 1e-11);
   app->Options()->SetIntegerValue("max_iter", 200);
   app->Options()->SetNumericValue("bound_push", 1e-8);
   app->Options()->SetNumericValue("bound_frac", 1e-8);
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // Monotone barrier from a small μ: the seed is usually near a solution, and the adaptive
+  // strategy's extra linear solves cost more than they save on a problem this small.
+  app->Options()->SetStringValue("mu_strategy", "monotone");
+  app->Options()->SetNumericValue("mu_init", 1e-2);
   app->Initialize();
   return app;
 }
