@@ -150,10 +150,19 @@ bool DockingPoseSolver::verify(const ApproachPath& path, const JointVector& q,
   result.residual = internal::docking_error(chain_, target, q.data(), &result.s_m);
   result.clearance_m = std::numeric_limits<double>::infinity();
   const bool within = chain_.within_limits(q);
-  if (clearance_ != nullptr) result.clearance_m = clearance_->min_clearance(q.data());
+  const bool docked = within && result.residual <= options_.tolerance;
+  bool clear = true;
+  if (clearance_ != nullptr && docked) {
+    if (options_.report_clearance) {
+      result.clearance_m = clearance_->min_clearance(q.data());
+      clear = result.clearance_m >= options_.clearance_m;
+    } else {
+      clear = clearance_->is_clear(q.data(), options_.clearance_m);
+      result.clearance_m = options_.clearance_m;
+    }
+  }
   if (pose != nullptr) *pose = result;
-  return within && result.residual <= options_.tolerance &&
-         (clearance_ == nullptr || result.clearance_m >= options_.clearance_m);
+  return docked && clear;
 }
 
 std::optional<DockingPose> DockingPoseSolver::accept(const ApproachPath& path, JointVector q,

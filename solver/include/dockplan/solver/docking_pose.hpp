@@ -26,7 +26,8 @@ struct DockingPose {
   JointVector q;             ///< joint positions, rad (m)
   double s_m = 0.0;          ///< along-path parameter of the grasp point, m
   double residual = 0.0;     ///< norm of the docking-condition residual (m and rad mixed)
-  double clearance_m = 0.0;  ///< smallest checked distance (+inf when clearance is not checked)
+  double clearance_m = 0.0;  ///< smallest checked distance, m (+inf when clearance is not
+                             ///< checked; see DockingPoseOptions::report_clearance)
 };
 
 /// Why a path has no docking pose, where known.
@@ -40,6 +41,10 @@ struct DockingPoseOptions {
   double clearance_m = 0.02;  ///< least distance arm–DS and arm–arm, m [0.02]; used only when a
                               ///< ClearanceModel is given
   double tolerance = 1e-9;    ///< largest accepted residual norm [1e-9]
+  /// Measure each accepted pose's exact clearance (FCL distance, ~10 µs) for DockingPose::
+  /// clearance_m. false: only the fast yes/no check runs (~0.6 µs) and clearance_m is the
+  /// clearance_m option, a guaranteed lower bound [true].
+  bool report_clearance = true;
   int seeds = 64;             ///< deterministic multi-start seeds of solve_all() [64]
   int constrained_attempts = 8;  ///< most Ipopt runs solve_all() spends on one path [8]
   int max_iterations = 50;    ///< Levenberg–Marquardt iterations per fast solve [50]
