@@ -17,7 +17,7 @@ function(dockplan_module name)
   dockplan_warnings(dockplan_${name})
 endfunction()
 
-# dockplan_test(NAME SOURCES ... DEPENDS ... [LABELS ...]): one GoogleTest executable, registered
+# dockplan_test(NAME SOURCES ... DEPENDS ... [LABELS label]): one GoogleTest executable, registered
 # with CTest test by test.
 function(dockplan_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;LABELS" ${ARGN})
@@ -26,6 +26,12 @@ function(dockplan_test name)
   target_compile_definitions(${name} PRIVATE DOCKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   dockplan_warnings(${name})
   include(GoogleTest)
+  # gtest_discover_tests writes PROPERTIES unquoted into its script, so a second label would be
+  # read as a property name: one label per suite.
+  list(LENGTH ARG_LABELS label_count)
+  if(label_count GREATER 1)
+    message(FATAL_ERROR "dockplan_test(${name}): one label only, got '${ARG_LABELS}'")
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
