@@ -469,6 +469,9 @@ TranscriptionSolver::TranscriptionSolver(const Settings& settings) : impl_(new I
   // quality-function search costs more than the iterations it saves on problems this size.
   o.SetStringValue("mu_strategy", "monotone");
   o.SetNumericValue("mu_init", 1e-3);
+  // Iterative refinement only when the residual test asks for it: one back-solve fewer per
+  // iteration (about 15 % of a warm-started solve here).
+  o.SetIntegerValue("min_refinement_steps", 0);
   // MUMPS' default 1000 % workspace over-allocation is page-fault time on every factorisation.
   o.SetIntegerValue("mumps_mem_percent", 5);
   o.SetStringValue("hessian_approximation", settings.exact_hessian ? "exact" : "limited-memory");
