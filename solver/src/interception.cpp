@@ -202,6 +202,7 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
   out->candidates = static_cast<int>(candidates.size());
   const DockingTerminal terminal(chain_, input.vehicle);
   double fastest_shortfall = std::numeric_limits<double>::infinity();
+  int unsolved = 0;  // candidates the arm could reach in time but Ipopt did not verify
   for (const Candidate& c : candidates) {
     SynchronizedProfile profile;
     const MotionInput to_pose{input.q0, v0, c.q, JointVector::Zero(n)};
@@ -227,6 +228,7 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
     problem.smoothing_weight = options_.smoothing_weight;
     internal::warm_start(profile, &problem);
     internal::TranscriptionSolution solution = solver_->solve(problem);
+    ++unsolved;  // until verified below
     if (!solution.converged) continue;
     // Judge the trajectory that will be executed (rebuilt from the accelerations), not the knots.
     const JointTrajectory& trajectory = solution.trajectory;
@@ -241,6 +243,7 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
         angle_error > options_.orientation_tolerance_rad || !check.ok) {
       continue;
     }
+    --unsolved;
     out->result = MotionResult::kOk;
     out->T_s = solution.T;
     out->trajectory = std::move(solution.trajectory);
@@ -258,7 +261,7 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
     std::snprintf(text, sizeof text,
                   "no interception within the horizon of %g s: the vehicle's path has no docking "
                   "pose within the joint limits before t = %g s", input.horizon_s, input.horizon_s);
-  } else if (std::isfinite(fastest_shortfall)) {
+  } else if (unsolved == 0) {
     std::snprintf(text, sizeof text,
                   "no interception within the horizon of %g s: %d docking pose(s) on the path, "
                   "the arm reaches none in time (closest miss %.3f s)", input.horizon_s,
@@ -266,7 +269,8 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
   } else {
     std::snprintf(text, sizeof text,
                   "no interception within the horizon of %g s: Ipopt found no verified trajectory "
-                  "to the %d docking pose(s) on the path", input.horizon_s, out->candidates);
+                  "to %d of the %d docking pose(s) on the path that the arm could reach in time",
+                  input.horizon_s, unsolved, out->candidates);
     return fail(out, MotionResult::kSolverFailed, text);
   }
   return fail(out, MotionResult::kNoInterception, text);
