@@ -1,0 +1,209 @@
+#pragma once
+// Request/reply over two topics, as ROS 2 services map onto DDS (rq/<name>Request,
+// rr/<name>Reply). Replies are correlated by the id in the payload (RequestId: client id +
+// sequence), so a client of any DDS vendor can use the service; the server also sets
+// related_sample_identity = (requester's reply-reader GUID, request sequence number) as
+// rmw_fastrtps does, so ROS 2 clients match replies their way.
+//
+// A Service trait names the types and topics:
+//   struct S { using RequestType = …PubSubType; using ReplyType = …PubSubType;
+//              static constexpr std::string_view kRequestTopic, kReplyTopic;
+//              static void set_internal_error(Reply&, const std::string& message); };
+// Request and Reply both have an id() of type dockplan::msg::RequestId.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dockplan/transport/topic.hpp"
+
+namespace dockplan::transport {
+
+/// Settings of ServiceServer; defaults in brackets.
+struct ServiceServerOptions {
+  /// How long a reply waits for the requester's reply reader to match before it is sent anyway
+  /// (the service race of notes/fastdds-2.9.md), s [0.5]. Blocks only that requester's reply.
+  double reply_match_wait_s = 0.5;
+};
+
+/// Answers requests with a handler that runs on the Fast DDS listener thread, one at a time.
+template <class Service>
+class ServiceServer {
+ public:
+  using Request = typename Service::RequestType::type;
+  using Reply = typename Service::ReplyType::type;
+  /// Fills reply (already reset to defaults except for what the previous call left: the handler
+  /// sets every field it answers). An exception becomes Service::set_internal_error.
+  using Handler = std::function<void(const Request& request, Reply& reply)>;
+
+  ServiceServer(Participant& participant, Handler handler, const ServiceServerOptions& options = {})
+      : options_(options),
+        handler_(std::move(handler)),
+        replies_(participant, Service::kReplyTopic, qos::kService),
+        requests_(participant, Service::kRequestTopic, qos::kService,
+                  [this](Request& request, const eprosima::fastdds::dds::SampleInfo& info) {
+                    answer(request, info);
+                  }) {}
+
+  /// Requests answered so far.
+  std::uint64_t served() const { return served_.load(); }
+  /// Replies sent before the requester's reply reader matched (they may be lost).
+  std::uint64_t unmatched_replies() const { return unmatched_.load(); }
+  /// Replies Fast DDS refused to write.
+  std::uint64_t failed_writes() const { return failed_writes_.load(); }
+  const MatchedPeers& requesters() const { return requests_.matched(); }
+
+ private:
+  void answer(const Request& request, const eprosima::fastdds::dds::SampleInfo& info) {
+    using namespace eprosima::fastrtps::rtps;
+    // ROS 2 clients put their reply reader's GUID here; other clients leave it unknown.
+    Guid reply_reader = info.related_sample_identity.writer_guid();
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(options_.reply_match_wait_s));
+    const bool matched = reply_reader != GUID_t::unknown()
+                             ? replies_.matched().wait_for_peer(reply_reader, deadline)
+                             : replies_.matched().wait_for_count(1, deadline);
+    if (!matched) ++unmatched_;
+    if (reply_reader == GUID_t::unknown()) reply_reader = info.sample_identity.writer_guid();
+
+    reply_ = Reply();
+    try {
+      handler_(request, reply_);
+    } catch (const std::exception& e) {
+      reply_ = Reply();
+      Service::set_internal_error(reply_, e.what());
+    }
+    reply_.id(request.id());
+    WriteParams params;
+    params.related_sample_identity(
+        SampleIdentity().writer_guid(reply_reader).sequence_number(info.sample_identity.sequence_number()));
+    ++served_;  // before the write: a client that has its reply sees it counted
+    if (!replies_.write(reply_, params)) ++failed_writes_;
+  }
+
+  ServiceServerOptions options_;
+  Handler handler_;
+  Reply reply_;
+  std::atomic<std::uint64_t> served_{0};
+  std::atomic<std::uint64_t> unmatched_{0};
+  std::atomic<std::uint64_t> failed_writes_{0};
+  Writer<typename Service::ReplyType> replies_;    // before requests_: answer() uses it
+  Reader<typename Service::RequestType> requests_;  // destroyed first: no answer() after it
+};
+
+/// What a ServiceClient::call() came to.
+enum class CallStatus {
+  kOk,           ///< the reply with this request's id arrived
+  kNoService,    ///< no server matched both endpoints before the timeout; nothing was sent
+  kTimeout,      ///< sent, but no reply before the timeout
+  kWriteFailed,  ///< Fast DDS refused the request sample
+};
+const char* to_string(CallStatus status);
+
+/// Sends requests and waits for their replies. call() is thread-safe: several threads may have
+/// requests outstanding on one client.
+template <class Service>
+class ServiceClient {
+ public:
+  using Request = typename Service::RequestType::type;
+  using Reply = typename Service::ReplyType::type;
+
+  /// client_id 0 picks a random nonzero id.
+  explicit ServiceClient(Participant& participant, std::uint64_t client_id = 0)
+      : client_id_(client_id != 0 ? client_id : random_id()),
+        requests_(participant, Service::kRequestTopic, qos::kService),
+        replies_(participant, Service::kReplyTopic, qos::kService,
+                 [this](Reply& reply, const eprosima::fastdds::dds::SampleInfo&) { receive(reply); }) {
+    outstanding_.reserve(16);
+  }
+
+  /// True once a server matched both the request writer and the reply reader.
+  bool wait_for_service(std::chrono::steady_clock::time_point deadline) const {
+    return requests_.matched().wait_for_count(1, deadline) &&
+           replies_.matched().wait_for_count(1, deadline);
+  }
+  bool wait_for_service(std::chrono::nanoseconds timeout) const {
+    return wait_for_service(std::chrono::steady_clock::now() + timeout);
+  }
+
+  /// Sets request.id() (this client's id, next sequence), sends it once and waits for its reply
+  /// until timeout (which includes waiting for a server to match).
+  CallStatus call(Request& request, Reply& reply, std::chrono::nanoseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    if (!wait_for_service(deadline)) return CallStatus::kNoService;
+    Outstanding slot{&reply, 0, false};
+    {
+      std::lock_guard lock(mutex_);
+      slot.sequence = ++last_sequence_;
+      outstanding_.push_back(&slot);
+    }
+    request.id().client_id(client_id_);
+    request.id().sequence_number(slot.sequence);
+    eprosima::fastrtps::rtps::WriteParams params;
+    params.related_sample_identity().writer_guid(replies_.guid());
+    const bool written = requests_.write(request, params);
+    std::unique_lock lock(mutex_);
+    if (written) arrived_.wait_until(lock, deadline, [&] { return slot.done; });
+    outstanding_.erase(std::find(outstanding_.begin(), outstanding_.end(), &slot));
+    if (!written) return CallStatus::kWriteFailed;
+    return slot.done ? CallStatus::kOk : CallStatus::kTimeout;
+  }
+
+  std::uint64_t client_id() const { return client_id_; }
+  /// Replies with this client's id that matched no outstanding request (late after a timeout, or
+  /// duplicates). Stays 0 when every reply is answered exactly once in time.
+  std::uint64_t stray_replies() const { return stray_.load(); }
+  const MatchedPeers& request_matches() const { return requests_.matched(); }
+  const MatchedPeers& reply_matches() const { return replies_.matched(); }
+
+ private:
+  struct Outstanding {
+    Reply* reply;
+    std::uint64_t sequence;
+    bool done;
+  };
+
+  static std::uint64_t random_id() {
+    std::random_device device;
+    std::uint64_t id = 0;
+    while (id == 0) id = (std::uint64_t{device()} << 32) ^ device();
+    return id;
+  }
+
+  void receive(Reply& reply) {
+    if (reply.id().client_id() != client_id_) return;  // another client's reply
+    {
+      std::lock_guard lock(mutex_);
+      const auto it = std::find_if(outstanding_.begin(), outstanding_.end(), [&](Outstanding* o) {
+        return o->sequence == reply.id().sequence_number();
+      });
+      if (it == outstanding_.end() || (*it)->done) {
+        ++stray_;
+        return;
+      }
+      std::swap(*(*it)->reply, reply);
+      (*it)->done = true;
+    }
+    arrived_.notify_all();
+  }
+
+  const std::uint64_t client_id_;
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::vector<Outstanding*> outstanding_;
+  std::uint64_t last_sequence_ = 0;
+  std::atomic<std::uint64_t> stray_{0};
+  Writer<typename Service::RequestType> requests_;
+  Reader<typename Service::ReplyType> replies_;  // destroyed first: no receive() after it
+};
+
+}  // namespace dockplan::transport

@@ -1,0 +1,59 @@
+#pragma once
+// The QoS of each row of DESIGN.md's topic table, and the topic names (ROS 2's mapping: rt/ for
+// topics, rq/ + rr/ for services), so every writer and reader of a topic agrees.
+
+#include <string_view>
+
+namespace eprosima::fastdds::dds {
+class DataReaderQos;
+class DataWriterQos;
+}  // namespace eprosima::fastdds::dds
+
+namespace dockplan::transport {
+
+namespace topics {
+inline constexpr std::string_view kAuvState = "rt/dockplan/auv_state";
+inline constexpr std::string_view kPlanRequest = "rq/dockplan/planRequest";
+inline constexpr std::string_view kPlanReply = "rr/dockplan/planReply";
+inline constexpr std::string_view kCommandRequest = "rq/dockplan/commandRequest";
+inline constexpr std::string_view kCommandReply = "rr/dockplan/commandReply";
+inline constexpr std::string_view kJointSetpoint = "rt/dockplan/joint_setpoint";
+inline constexpr std::string_view kJointStates = "rt/dockplan/joint_states";
+inline constexpr std::string_view kGantrySetpoint = "rt/dockplan/gantry_setpoint";
+inline constexpr std::string_view kGantryState = "rt/dockplan/gantry_state";
+inline constexpr std::string_view kDockingStatus = "rt/dockplan/docking_status";
+}  // namespace topics
+
+/// The QoS a topic is written and read with. Data sharing is always off: it leaves
+/// fast_datasharing_* segments behind a killed process and gains nothing for our sample sizes.
+struct TopicQos {
+  bool reliable = true;         ///< RELIABLE, else BEST_EFFORT [true]
+  bool transient_local = false; ///< TRANSIENT_LOCAL (late joiners get the last samples), else
+                                ///< VOLATILE [false]
+  int depth = 10;               ///< KEEP_LAST depth, samples [10]
+  double deadline_s = 0.0;      ///< offered/requested deadline, s; 0 = none [0]
+  double liveliness_lease_s = 0.0;  ///< AUTOMATIC liveliness lease, s; 0 = infinite [0]
+};
+
+namespace qos {
+/// rt/dockplan/auv_state, joint_setpoint: a newer sample replaces an old one; a silent stream
+/// is noticed within the deadline.
+inline constexpr TopicQos kStream{.reliable = false, .transient_local = false, .depth = 1,
+                                  .deadline_s = 0.5, .liveliness_lease_s = 0.0};
+/// rt/dockplan/joint_states, gantry_*: best effort, keep last 1, no deadline.
+inline constexpr TopicQos kState{.reliable = false, .transient_local = false, .depth = 1,
+                                 .deadline_s = 0.0, .liveliness_lease_s = 0.0};
+/// rq/…Request, rr/…Reply: every request and reply arrives once; none is replayed to a late
+/// joiner (a restarted service must not answer old requests).
+inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .depth = 10,
+                                   .deadline_s = 0.0, .liveliness_lease_s = 0.0};
+/// rt/dockplan/docking_status: a late joiner gets the current status; liveliness shows the
+/// planner is alive.
+inline constexpr TopicQos kStatus{.reliable = true, .transient_local = true, .depth = 1,
+                                  .deadline_s = 0.0, .liveliness_lease_s = 2.0};
+}  // namespace qos
+
+eprosima::fastdds::dds::DataWriterQos WriterQos(const TopicQos& topic_qos);
+eprosima::fastdds::dds::DataReaderQos ReaderQos(const TopicQos& topic_qos);
+
+}  // namespace dockplan::transport

@@ -1,0 +1,209 @@
+// The participant factory: the loopback profile, or a user's XML profile.
+
+#include "dockplan/transport/participant.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace dockplan::transport {
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+// The UDP port arithmetic of the RTPS spec (7400 + 250·domain + ...) leaves room for 233 domains.
+constexpr int kMaxDomainId = 232;
+
+eprosima::fastrtps::Duration_t duration(double seconds) {
+  const double whole = std::floor(seconds);
+  return {static_cast<int32_t>(whole), static_cast<uint32_t>((seconds - whole) * 1e9)};
+}
+
+// Fast DDS 2.9 numbers a process's participants 0, 1, 2, … and never reuses a number (fixed in
+// 2.10), and a participant's discovery port follows from its number. With unicast discovery
+// over a range of max_participants_per_host numbers, a process that creates and deletes
+// participants (a restarted service, a test suite) would soon have only unreachable ones. So the
+// factory picks the smallest number this process has free; a number another process holds
+// already is skipped by Fast DDS itself (it moves to the next free port).
+class ParticipantIds {
+ public:
+  int acquire() {
+    std::lock_guard lock(mutex_);
+    int id = 0;
+    while (used_.count(id) != 0) ++id;
+    used_.insert(id);
+    return id;
+  }
+  void release(int id) {
+    std::lock_guard lock(mutex_);
+    used_.erase(id);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<int> used_;
+};
+
+ParticipantIds& participant_ids() {
+  static ParticipantIds ids;
+  return ids;
+}
+
+}  // namespace
+
+LoopbackTransport ParseLoopbackTransport(const std::string& name) {
+  if (name == "shm") return LoopbackTransport::kSharedMemory;
+  if (name == "udp") return LoopbackTransport::kUdp;
+  throw TransportError("transport: '" + name + "' is neither 'shm' nor 'udp'");
+}
+
+const char* to_string(LoopbackTransport transport) {
+  return transport == LoopbackTransport::kSharedMemory ? "shm" : "udp";
+}
+
+void Validate(const ParticipantOptions& options) {
+  if (options.domain_id < 0 || options.domain_id > kMaxDomainId) {
+    throw TransportError("domain: " + std::to_string(options.domain_id) + " is outside [0, " +
+                         std::to_string(kMaxDomainId) + "]");
+  }
+  if (!options.profile_file.empty()) {
+    if (!std::filesystem::is_regular_file(options.profile_file)) {
+      throw TransportError("dds-profile: '" + options.profile_file + "' is not a readable file");
+    }
+    if (options.profile_name.empty()) throw TransportError("dds-profile-name: empty");
+    return;
+  }
+  if (options.max_participants_per_host < 1 || options.max_participants_per_host > 120) {
+    throw TransportError("max_participants_per_host: " +
+                         std::to_string(options.max_participants_per_host) +
+                         " is outside [1, 120]");
+  }
+  if (!(options.lease_duration_s > 0.0) || !(options.announcement_period_s > 0.0) ||
+      !(options.announcement_period_s < options.lease_duration_s)) {
+    throw TransportError("announcement_period_s: " + std::to_string(options.announcement_period_s) +
+                         " must be positive and below lease_duration_s " +
+                         std::to_string(options.lease_duration_s));
+  }
+  if (options.shm_segment_bytes < (64u << 10)) {
+    throw TransportError("shm_segment_bytes: " + std::to_string(options.shm_segment_bytes) +
+                         " is below 64 KiB");
+  }
+}
+
+dds::DomainParticipantQos LoopbackParticipantQos(const ParticipantOptions& options,
+                                                 const std::string& name) {
+  Validate(options);
+  dds::DomainParticipantQos qos;
+  qos.name(name);
+  // The builtin transports announce over multicast on every interface: never use them here.
+  qos.transport().use_builtin_transports = false;
+  if (options.transport == LoopbackTransport::kSharedMemory) {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(options.shm_segment_bytes);
+    shm->maxInitialPeersRange = options.max_participants_per_host;
+    qos.transport().user_transports.push_back(shm);
+  }
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.emplace_back("127.0.0.1");  // 2.9 takes addresses, not interface names
+  udp->maxInitialPeersRange = options.max_participants_per_host;
+  qos.transport().user_transports.push_back(udp);
+
+  // Unicast discovery on loopback; port 0 lets Fast DDS expand the peer over the participant ids.
+  rtps::Locator_t peer;
+  peer.kind = LOCATOR_KIND_UDPv4;
+  rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.initialPeersList.push_back(peer);
+  builtin.avoid_builtin_multicast = true;
+  builtin.discovery_config.leaseDuration = duration(options.lease_duration_s);
+  builtin.discovery_config.leaseDuration_announcementperiod =
+      duration(options.announcement_period_s);
+  return qos;
+}
+
+Participant::Participant(const ParticipantOptions& options, const std::string& name)
+    : domain_id_(options.domain_id) {
+  Validate(options);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  if (options.profile_file.empty()) {
+    qos = LoopbackParticipantQos(options, name);
+  } else {
+    if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+      throw TransportError("dds-profile: '" + options.profile_file +
+                           "' is not a valid Fast DDS XML profiles file");
+    }
+    if (factory->get_participant_qos_from_profile(options.profile_name, qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw TransportError("dds-profile-name: '" + options.profile_file +
+                           "' has no participant profile named '" + options.profile_name + "'");
+    }
+    if (qos.name().to_string().empty()) qos.name(name);
+  }
+  if (qos.wire_protocol().participant_id < 0) {
+    participant_id_ = participant_ids().acquire();
+    qos.wire_protocol().participant_id = participant_id_;
+  }
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain_id), qos);
+  if (participant_ == nullptr) {
+    if (participant_id_ >= 0) participant_ids().release(participant_id_);
+    throw TransportError("participant '" + name + "': Fast DDS refused to create it on domain " +
+                         std::to_string(options.domain_id) +
+                         " (transport or profile settings; Fast DDS logs errors only)");
+  }
+  dds::PublisherQos publisher_qos;
+  dds::SubscriberQos subscriber_qos;
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    if (participant_id_ >= 0) participant_ids().release(participant_id_);
+    throw TransportError("participant '" + name + "': could not create its publisher/subscriber");
+  }
+}
+
+Participant::~Participant() {
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  if (participant_id_ >= 0) participant_ids().release(participant_id_);
+}
+
+dds::Topic* Participant::topic(const std::string& name, dds::TopicDataType* type) {
+  dds::TypeSupport support(type);
+  const std::string type_name = support.get_type_name();
+  if (dds::TopicDescription* existing = participant_->lookup_topicdescription(name)) {
+    if (existing->get_type_name() != type_name) {
+      throw TransportError("topic '" + name + "': already used with type " +
+                           existing->get_type_name() + ", not " + type_name);
+    }
+    return static_cast<dds::Topic*>(existing);
+  }
+  if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw TransportError("type " + type_name + ": registration failed (a different type of that name?)");
+  }
+  dds::TopicQos topic_qos;
+  dds::Topic* topic = participant_->create_topic(name, type_name, topic_qos);
+  if (topic == nullptr) throw TransportError("topic '" + name + "': creation failed");
+  return topic;
+}
+
+}  // namespace dockplan::transport

@@ -1,0 +1,90 @@
+#include "dockplan/transport/plan_service.hpp"
+
+#include <chrono>
+
+#include "dockplan/transport/plan_conversions.hpp"
+
+namespace dockplan::transport {
+namespace {
+
+builtin_interfaces::msg::Time now_stamp() {
+  const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
+  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(since_epoch);
+  builtin_interfaces::msg::Time stamp;
+  stamp.sec(static_cast<int32_t>(seconds.count()));
+  stamp.nanosec(static_cast<uint32_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch - seconds).count()));
+  return stamp;
+}
+
+}  // namespace
+
+void PlanService::set_internal_error(msg::PlanReply& reply, const std::string& message) {
+  reply.status(msg::PlanReply_Constants::INTERNAL_ERROR);
+  reply.message(message);
+}
+
+void PlanServer::Answer(const planner::PlanLookup& lookup, const msg::PlanRequest& request,
+                        msg::PlanReply* reply) {
+  planner::PlanQuery query;
+  const std::string error = ToPlanQuery(request, &query);
+  if (!error.empty()) {
+    planner::PlanAnswer answer;
+    answer.status = planner::PlanStatus::kBadRequest;
+    answer.message = error;
+    ToPlanReply(answer, reply);
+    return;
+  }
+  ToPlanReply(lookup.answer(query), reply);
+}
+
+PlanServer::PlanServer(Participant& participant, const planner::PlanLookup& lookup,
+                       const ServiceServerOptions& options)
+    : lookup_(lookup),
+      status_(participant, topics::kDockingStatus, qos::kStatus),
+      server_(participant,
+              [this](const msg::PlanRequest& request, msg::PlanReply& reply) {
+                Answer(lookup_, request, &reply);
+              },
+              options) {
+  if (!publish_status(msg::DockingStatus_Constants::IDLE, "serving plans")) {
+    throw TransportError("docking status: the first sample was not written");
+  }
+}
+
+PlanServer::~PlanServer() { publish_status(msg::DockingStatus_Constants::SHUTDOWN, "service stopping"); }
+
+bool PlanServer::publish_status(std::uint8_t phase, const std::string& reason) {
+  msg::DockingStatus status;
+  status.stamp(now_stamp());
+  status.phase(phase);
+  status.reason(reason);
+  status.model_sha256(lookup_.analysis().model_sha256);
+  return status_.write(status);
+}
+
+PlanClient::PlanClient(Participant& participant, std::uint64_t client_id)
+    : client_(participant, client_id) {}
+
+PlanResult PlanClient::plan(const planner::PlanQuery& query, std::chrono::nanoseconds timeout) {
+  msg::PlanRequest request;
+  ToPlanRequest(query, &request);
+  msg::PlanReply reply;
+  PlanResult result;
+  result.call = client_.call(request, reply, timeout);
+  result.sequence = request.id().sequence_number();
+  if (result.call == CallStatus::kOk) result.answer = ToPlanAnswer(reply);
+  return result;
+}
+
+const char* to_string(CallStatus status) {
+  switch (status) {
+    case CallStatus::kOk: return "ok";
+    case CallStatus::kNoService: return "no service matched";
+    case CallStatus::kTimeout: return "no reply before the timeout";
+    case CallStatus::kWriteFailed: return "the request could not be written";
+  }
+  return "unknown";
+}
+
+}  // namespace dockplan::transport

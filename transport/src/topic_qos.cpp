@@ -1,0 +1,53 @@
+#include "dockplan/transport/topic_qos.hpp"
+
+#include <cmath>
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace dockplan::transport {
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+eprosima::fastrtps::Duration_t duration(double seconds) {
+  const double whole = std::floor(seconds);
+  return {static_cast<int32_t>(whole), static_cast<uint32_t>((seconds - whole) * 1e9)};
+}
+
+// The policies writers and readers share; QoS is a template parameter since the two classes
+// are unrelated types with the same accessors.
+template <class Qos>
+void apply(const TopicQos& topic_qos, Qos& qos) {
+  qos.reliability().kind =
+      topic_qos.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind =
+      topic_qos.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = topic_qos.depth;
+  if (topic_qos.deadline_s > 0.0) qos.deadline().period = duration(topic_qos.deadline_s);
+  if (topic_qos.liveliness_lease_s > 0.0) {
+    qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = duration(topic_qos.liveliness_lease_s);
+    qos.liveliness().announcement_period = duration(topic_qos.liveliness_lease_s / 3.0);
+  }
+  qos.data_sharing().off();
+}
+
+}  // namespace
+
+dds::DataWriterQos WriterQos(const TopicQos& topic_qos) {
+  dds::DataWriterQos qos;
+  apply(topic_qos, qos);
+  // Replies go out at once, from the thread that wrote them (no extra hop on the latency path).
+  qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+dds::DataReaderQos ReaderQos(const TopicQos& topic_qos) {
+  dds::DataReaderQos qos;
+  apply(topic_qos, qos);
+  return qos;
+}
+
+}  // namespace dockplan::transport
