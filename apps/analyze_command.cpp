@@ -27,6 +27,7 @@ struct AnalyzeArgs {
   std::string study = default_study("quick");
   std::string out = "dockplan-out";
   int threads = 0;
+  double seed_spacing_m = planner::AnalysisOptions{}.seed_spacing_m;
   bool no_cache = false;
   bool quiet = false;
 };
@@ -37,6 +38,7 @@ int run_analyze(const AnalyzeArgs& args) {
   const planner::ModelFiles files = planner::find_model_files(args.model);
   planner::AnalysisOptions options;
   options.threads = args.threads;
+  options.seed_spacing_m = args.seed_spacing_m;
   if (!args.quiet) options.progress = [](std::string_view line) { std::cerr << "analyze: " << line << "\n"; };
 
   const planner::AnalysisCache cache;
@@ -75,6 +77,10 @@ Command add_analyze_command(CLI::App& app) {
   sub->add_option("--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Worker threads (0: every core); the result does not depend on it")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--seed-spacing", args->seed_spacing_m,
+                  "Spacing (m) of the paths solved by multi-start; the others follow by continuation")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_flag("--no-cache", args->no_cache, "Recompute even when a cached result exists");
   sub->add_flag("--quiet", args->quiet, "No progress on stderr");

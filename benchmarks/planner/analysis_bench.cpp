@@ -95,6 +95,31 @@ void BM_AnalyzeQuick(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyzeQuick)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The reference study (35 directions, 385,875 paths, collision checking) at several multi-start
+// spacings: wall time and what was found (the figures the targets are about).
+void BM_AnalyzeReference(benchmark::State& state) {
+  const Study study = load_study(DOCKPLAN_SOURCE_DIR "/models/studies/reference.yaml");
+  AnalysisOptions options;
+  options.seed_spacing_m = static_cast<double>(state.range(0)) / 1000.0;
+  options.multistart_seeds = static_cast<int>(state.range(1));
+  double poses = 0.0, feasible = 0.0, guaranteed = 0.0;
+  for (auto _ : state) {
+    const Analysis a = analyze(chain(), &clearance(), study, options);
+    poses = feasible = guaranteed = 0.0;
+    for (const auto& d : a.directions) {
+      poses += static_cast<double>(d.poses.size());
+      feasible += d.feasible.count;
+      guaranteed += d.guaranteed.count;
+    }
+  }
+  state.counters["poses"] = poses;
+  state.counters["feasible"] = feasible;
+  state.counters["guaranteed"] = guaranteed;
+}
+BENCHMARK(BM_AnalyzeReference)->Args({200, 64})->Args({200, 16})->Args({200, 8})->Args({300, 16})
+    ->ArgNames({"spacing_mm", "seeds"})->Unit(benchmark::kSecond)
+    ->UseRealTime()->Iterations(1);
+
 }  // namespace
 }  // namespace dockplan::planner
 

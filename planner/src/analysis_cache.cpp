@@ -66,7 +66,8 @@ std::string analysis_cache_key(const ModelFiles& model, const Study& study, cons
       {"srdf", model.srdf.empty() ? "" : file_sha256(model.srdf)},
       {"study", study_to_json(study)},
       {"seed_spacing_m", options.seed_spacing_m},
-      {"max_sweeps", options.max_sweeps}};
+      {"max_sweeps", options.max_sweeps},
+      {"multistart_seeds", options.multistart_seeds}};
   return sha256_hex(inputs.dump());
 }
 

@@ -68,7 +68,7 @@ void draw_map(std::ostringstream& svg, const DirectionAnalysis& d, const Panel& 
       while (end < n && level(d, static_cast<std::size_t>(end * n + j), top) == lv) ++end;
       const std::string colour = lv < 0 ? kNoPose : scale_colour((lv + 0.5) / kLevels);
       svg << "<rect x=\"" << fmt("%.2f", p.x(i)) << "\" y=\"" << fmt("%.2f", p.y(j + 1)) << "\" width=\""
-          << fmt("%.2f", (end - i) * p.cell() + 0.05) << "\" height=\"" << fmt("%.2f", p.cell() + 0.05)
+          << fmt("%.2f", (end - i) * p.cell() + 0.4) << "\" height=\"" << fmt("%.2f", p.cell() + 0.4)
           << "\" fill=\"" << colour << "\"/>\n";
       i = end;
     }
@@ -121,7 +121,8 @@ void draw_legend(std::ostringstream& svg, double x, double y, double width, doub
 std::string header(double width, double height) {
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-      << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "\" viewBox=\"0 0 " << width << " " << height
+      << "\" font-family=\"sans-serif\" font-size=\"12\" shape-rendering=\"crispEdges\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
   return svg.str();
 }
@@ -140,7 +141,7 @@ void draw_circle(std::ostringstream& svg, const Panel& p, const Analysis& a, con
   const double cj = (o.v_m + grid.extent_m) / grid.step_m + 0.5;
   const double r = o.radius_m / grid.step_m * p.cell();
   svg << "<circle cx=\"" << fmt("%.2f", p.x(ci)) << "\" cy=\"" << fmt("%.2f", p.y(cj)) << "\" r=\""
-      << fmt("%.2f", r) << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\"" << dash << "/>\n";
+      << fmt("%.2f", r) << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" shape-rendering=\"geometricPrecision\"" << dash << "/>\n";
   svg << "<circle cx=\"" << fmt("%.2f", p.x(ci)) << "\" cy=\"" << fmt("%.2f", p.y(cj))
       << "\" r=\"5\" fill=\"" << colour << "\" stroke=\"#fff\"/>\n";
 }
@@ -190,7 +191,7 @@ std::string direction_svg(const Analysis& analysis, std::size_t index) {
   const double size = 560.0, left = 70.0, topm = 50.0;
   const double top = metric_scale(analysis);
   std::ostringstream svg;
-  svg << header(left + size + 40.0, topm + size + 150.0);
+  svg << header(left + size + 260.0, topm + size + 150.0);
   svg << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << analysis.model_name << ", heading "
       << fmt("%g", d.direction.heading_deg) << "&#176;, pitch " << fmt("%g", d.direction.pitch_deg)
       << "&#176;: guaranteed region (m &#8805; " << fmt("%g", analysis.study.v_th_mps)

@@ -29,10 +29,12 @@ constexpr double kDuplicateRad = 1e-5;
 // that branch: seeding from it again would only find the same pose.
 constexpr double kSameBranchRad = 0.15;
 
-// Poses found so far for one path, each with the sweep that found it.
+// Poses found so far for one path, each stamped with when it was found, and when the path last
+// took seeds from its neighbours (stamps count up over one direction's continuation).
 struct PathState {
   std::vector<DockingPose> poses;
-  std::vector<int> sweep;
+  std::vector<long> stamp;
+  long looked = -1;
 };
 
 struct DirectionWork {
@@ -84,7 +86,7 @@ class Analyzer {
       : chain_(chain),
         study_(study),
         options_(options),
-        solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study)),
+        solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study, options)),
         distance_(chain),
         p_DR_(chain.X_R_fixed(study.reference_link).translation()),
         origin_(chain.joint(0).X_PJ.translation()),
@@ -131,24 +133,27 @@ class Analyzer {
     analysis.directions.resize(work_.size());
     std::atomic<int> directions_done{0};
     internal::parallel_for(static_cast<int>(work_.size()), options_.threads, [&](int d) {
-      continue_over_grid(static_cast<std::size_t>(d));
+      const std::string solves = continue_over_grid(static_cast<std::size_t>(d));
       DirectionAnalysis& out = analysis.directions[static_cast<std::size_t>(d)];
       collect(static_cast<std::size_t>(d), &out);
       evaluate_direction(study_, chain_, &out);
       work_[static_cast<std::size_t>(d)].paths = {};  // free the working copy
-      char line[160];
+      char line[320];
       std::snprintf(line, sizeof line,
-                    "direction %d/%zu (heading %g deg, pitch %g deg): %d feasible, %d guaranteed paths",
+                    "direction %d/%zu (heading %g deg, pitch %g deg): %d feasible, %d guaranteed paths; "
+                    "continuation solves per sweep %s",
                     ++directions_done, work_.size(), out.direction.heading_deg, out.direction.pitch_deg,
-                    out.feasible.count, out.guaranteed.count);
+                    out.feasible.count, out.guaranteed.count, solves.c_str());
       report(line);
     });
     return analysis;
   }
 
  private:
-  static solver::DockingPoseOptions solver_options(const solver::KinematicChain& chain, const Study& study) {
+  static solver::DockingPoseOptions solver_options(const solver::KinematicChain& chain, const Study& study,
+                                                   const AnalysisOptions& analysis) {
     solver::DockingPoseOptions options;
+    options.seeds = analysis.multistart_seeds;
     options.mode = study.mode;
     options.roll_rad = study.vehicle_roll_rad;
     options.clearance_m = study.clearance_m;
@@ -180,39 +185,47 @@ class Analyzer {
   }
 
   // Adds pose unless the path has it already; true when it was new.
-  bool add(PathState& state, const DockingPose& pose, int sweep) const {
+  bool add(PathState& state, const DockingPose& pose, long stamp) const {
     for (const auto& known : state.poses) {
       if (distance_(known.q, pose.q) < kDuplicateRad) return false;
     }
     state.poses.push_back(pose);
-    state.sweep.push_back(sweep);
+    state.stamp.push_back(stamp);
     return true;
   }
 
   // Seeds every path from its neighbours' poses, sweeping forward and backward in raster order
   // until a sweep finds nothing new.
-  void continue_over_grid(std::size_t d) {
+  std::string continue_over_grid(std::size_t d) {
     const int n = study_.grid.n;
     DirectionWork& w = work_[d];
     std::vector<JointVector> seeds;
     seeds.reserve(64);
+    std::string log;
+    long clock = 0;  // coarse poses carry stamp 0: every path's first look takes them
     for (int sweep = 0; sweep < options_.max_sweeps; ++sweep) {
       bool changed = false;
+      long solves = 0;
       for (int step = 0; step < n * n; ++step) {
         const int k = sweep % 2 == 0 ? step : n * n - 1 - step;
         if (!w.in_reach[static_cast<std::size_t>(k)]) continue;
         PathState& state = w.paths[static_cast<std::size_t>(k)];
-        gather_seeds(w, k, sweep, &seeds);
+        gather_seeds(w, k, &seeds);
+        state.looked = ++clock;
         if (seeds.empty()) continue;
-        for (const auto& pose : solver_.solve_from(path(d, k), seeds)) changed |= add(state, pose, sweep);
+        solves += static_cast<long>(seeds.size());
+        for (const auto& pose : solver_.solve_from(path(d, k), seeds)) changed |= add(state, pose, ++clock);
       }
+      if (!log.empty()) log += '+';
+      log += std::to_string(solves);
       if (!changed) break;
     }
+    return log;
   }
 
-  // Neighbours' poses found since this path last looked (the previous sweep or this one) that lie
-  // on no branch the path already has, one per branch.
-  void gather_seeds(const DirectionWork& w, int k, int sweep, std::vector<JointVector>* seeds) const {
+  // Neighbours' poses found since this path last looked that lie on no branch the path already
+  // has, one per branch: a seed that failed once is never retried.
+  void gather_seeds(const DirectionWork& w, int k, std::vector<JointVector>* seeds) const {
     static constexpr int kOrder[8][2] = {{0, -1}, {-1, 0}, {0, 1}, {1, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
     const int n = study_.grid.n;
     const int i = k / n, j = k % n;
@@ -223,7 +236,7 @@ class Analyzer {
       if (a < 0 || b < 0 || a >= n || b >= n) continue;
       const PathState& other = w.paths[static_cast<std::size_t>(a * n + b)];
       for (std::size_t p = 0; p < other.poses.size(); ++p) {
-        if (other.sweep[p] < sweep - 1) continue;
+        if (other.stamp[p] <= own.looked) continue;
         const JointVector& q = other.poses[p].q;
         auto near = [&](const JointVector& x) { return distance_(x, q) < kSameBranchRad; };
         if (std::any_of(own.poses.begin(), own.poses.end(), [&](const DockingPose& x) { return near(x.q); })) continue;

@@ -4,5 +4,11 @@ dockplan_test(planner_unit_test
     dockability_metric_test.cpp
     approach_region_test.cpp
     optimal_approach_path_test.cpp
+    analysis_cache_test.cpp
   DEPENDS dockplan::planner
   LABELS unit)
+
+dockplan_test(dockability_analysis_test
+  SOURCES dockability_analysis_test.cpp
+  DEPENDS dockplan::planner
+  LABELS integration)

@@ -23,6 +23,10 @@ struct AnalysisOptions {
   /// neighbours (solve_from), sweeping the grid until no new pose appears. A feasible island or a
   /// branch narrower than this spacing and not connected to one it reaches can be missed.
   double seed_spacing_m = 0.2;
+  /// Deterministic multi-start seeds per seeding path (DockingPoseOptions::seeds) [16]. Each
+  /// branch spans many seeding paths and continuation carries a pose found at any of them to
+  /// the whole branch, so a few seeds per path find what 64 find at one path.
+  int multistart_seeds = 16;
   /// Most continuation sweeps per direction (alternating raster order) [6].
   int max_sweeps = 6;
   /// Called with a one-line status as work completes (from worker threads, serialised); may be

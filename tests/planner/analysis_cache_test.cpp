@@ -1,0 +1,108 @@
+#include "dockplan/planner/analysis_cache.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace dockplan::planner {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A private copy of the reference model to edit.
+class AnalysisCacheTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) / ("dockplan_cache_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    for (const char* name : {"reference_5dof.urdf", "reference_5dof.joint_limits.yaml"}) {
+      fs::copy_file(fs::path(DOCKPLAN_SOURCE_DIR) / "models" / name, dir_ / name);
+    }
+    fs::copy_file(fs::path(DOCKPLAN_SOURCE_DIR) / "models/studies/quick.yaml", dir_ / "quick.yaml");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string key() const {
+    return analysis_cache_key(find_model_files(dir_ / "reference_5dof.urdf"), load_study(dir_ / "quick.yaml"), {});
+  }
+  void append(const char* name, const std::string& text) const {
+    std::ofstream out(dir_ / name, std::ios::app);
+    out << text;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(AnalysisCacheTest, KeyIsStableAndIgnoresThreads) {
+  const std::string first = key();
+  EXPECT_EQ(first.size(), 64u);
+  EXPECT_EQ(first, key());
+  AnalysisOptions threads;
+  threads.threads = 7;
+  EXPECT_EQ(first, analysis_cache_key(find_model_files(dir_ / "reference_5dof.urdf"), load_study(dir_ / "quick.yaml"), threads));
+  append("quick.yaml", "\n# a comment changes nothing the study means\n");
+  EXPECT_EQ(first, key());
+}
+
+TEST_F(AnalysisCacheTest, KeyChangesWithTheUrdf) {
+  const std::string before = key();
+  append("reference_5dof.urdf", "<!-- edited -->\n");
+  EXPECT_NE(before, key());
+}
+
+TEST_F(AnalysisCacheTest, KeyChangesWithTheLimits) {
+  const std::string before = key();
+  std::string text;
+  {
+    std::ifstream in(dir_ / "reference_5dof.joint_limits.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("max_acceleration: 2.0"), 21, "max_acceleration: 1.5");
+  std::ofstream(dir_ / "reference_5dof.joint_limits.yaml") << text;
+  EXPECT_NE(before, key());
+}
+
+TEST_F(AnalysisCacheTest, KeyChangesWithTheStudy) {
+  const std::string before = key();
+  std::string text;
+  {
+    std::ifstream in(dir_ / "quick.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("v_th_mps: 0.15"), 14, "v_th_mps: 0.16");
+  std::ofstream(dir_ / "quick.yaml") << text;
+  EXPECT_NE(before, key());
+}
+
+TEST_F(AnalysisCacheTest, StoreThenRestore) {
+  const AnalysisCache cache(dir_ / "cache");
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "analysis.json") << "{\"x\":1}";
+  std::ofstream(out / "summary.txt") << "table";
+  EXPECT_FALSE(cache.restore("k1", dir_ / "again"));
+  ASSERT_TRUE(cache.store("k1", out, {"analysis.json", "summary.txt"}));
+  ASSERT_TRUE(cache.restore("k1", dir_ / "again"));
+  std::ifstream in(dir_ / "again" / "summary.txt");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "table");
+  EXPECT_FALSE(cache.restore("k2", dir_ / "other"));
+}
+
+TEST(AnalysisCacheRoot, FollowsXdgCacheHome) {
+  ::setenv("XDG_CACHE_HOME", "/tmp/xdg-test", 1);
+  EXPECT_EQ(AnalysisCache::default_root(), fs::path("/tmp/xdg-test/dockplan"));
+  ::unsetenv("XDG_CACHE_HOME");
+  ::setenv("HOME", "/home/someone", 1);
+  EXPECT_EQ(AnalysisCache::default_root(), fs::path("/home/someone/.cache/dockplan"));
+}
+
+TEST(Sha256, KnownDigest) {
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+}  // namespace
+}  // namespace dockplan::planner
