@@ -116,8 +116,8 @@ void BM_AnalyzeReference(benchmark::State& state) {
   state.counters["feasible"] = feasible;
   state.counters["guaranteed"] = guaranteed;
 }
-BENCHMARK(BM_AnalyzeReference)->Args({200, 64})->Args({200, 16})->Args({200, 8})->Args({300, 16})
-    ->ArgNames({"spacing_mm", "seeds"})->Unit(benchmark::kSecond)
+// The defaults only (each run is seconds); pass other spacings and seed counts by editing Args.
+BENCHMARK(BM_AnalyzeReference)->Args({200, 16})->ArgNames({"spacing_mm", "seeds"})->Unit(benchmark::kSecond)
     ->UseRealTime()->Iterations(1);
 
 }  // namespace

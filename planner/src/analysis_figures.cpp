@@ -159,7 +159,7 @@ std::string dockability_svg(const Analysis& analysis) {
   std::ostringstream svg;
   svg << header(std::max(width, 820.0), height);
   svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Dockability m(P) of " << analysis.model_name
-      << ", study " << analysis.study.name << ": heading across, pitch down; u right, v up, &#177;"
+      << ", study " << analysis.study.name << ": headings across, pitches bottom to top; in each panel u right, v up, &#177;"
       << fmt("%g", analysis.study.grid.extent_m) << " m</text>\n";
   for (int c = 0; c < columns; ++c) {
     svg << "<text x=\"" << left + c * (panel + gap) + panel / 2 << "\" y=\"" << topm - 8
