@@ -1,0 +1,230 @@
+// dockplan plan-bench: plan round-trip latency over DDS, against a running service or against
+// services it starts itself on loopback; with --start-service it also measures, in the same run,
+// a bare Fast DDS round trip (a service that copies one precomputed reply: same payload, no
+// lookup), interleaved in blocks with the plan round trips so both see the same machine.
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "dds_options.hpp"
+#include "dockplan/transport/participant.hpp"
+#include "dockplan/transport/plan_service.hpp"
+
+extern char** environ;
+
+namespace dockplan::apps {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct BenchArgs {
+  int requests = 5000;
+  int warmup = 200;
+  bool json = false;
+  bool start_service = false;
+  bool baseline = true;
+  std::string analysis;
+  std::string model;
+  std::string study;
+  std::string cache;
+  double timeout_s = 1.0;
+  DdsFlags dds;
+};
+
+/// A `dockplan serve` child; stopped with SIGTERM (then SIGKILL after 10 s) when destroyed.
+class ServiceProcess {
+ public:
+  explicit ServiceProcess(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) {
+      throw std::runtime_error("could not start `dockplan serve`");
+    }
+  }
+  ~ServiceProcess() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    for (int k = 0; k < 1000; ++k) {
+      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  ServiceProcess(const ServiceProcess&) = delete;
+  ServiceProcess& operator=(const ServiceProcess&) = delete;
+  bool running() const { return waitpid(pid_, nullptr, WNOHANG) == 0; }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+struct Stats {
+  double p50_us, p99_us, max_us, mean_us;
+};
+
+double nearest_rank(const std::vector<double>& sorted, double p) {
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(sorted.size()));
+  return sorted[static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(sorted.size()))) - 1];
+}
+
+Stats stats(std::vector<double> us) {
+  std::sort(us.begin(), us.end());
+  double sum = 0.0;
+  for (double v : us) sum += v;
+  return {nearest_rank(us, 50), nearest_rank(us, 99), us.back(), sum / static_cast<double>(us.size())};
+}
+
+nlohmann::json stats_json(const Stats& s) {
+  return {{"p50_us", s.p50_us}, {"p99_us", s.p99_us}, {"max_us", s.max_us}, {"mean_us", s.mean_us}};
+}
+
+/// One endpoint under test: a participant on its domain and a client.
+struct Target {
+  std::unique_ptr<transport::Participant> participant;
+  std::unique_ptr<transport::PlanClient> client;
+  std::vector<double> round_trips_us;
+};
+
+Target connect(transport::ParticipantOptions options, int domain, const ServiceProcess* process,
+               double wait_s) {
+  options.domain_id = domain;
+  Target target;
+  target.participant = std::make_unique<transport::Participant>(options, "dockplan plan-bench");
+  target.client = std::make_unique<transport::PlanClient>(*target.participant);
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
+  while (!target.client->wait_for_service(std::chrono::milliseconds(100))) {
+    if (process && !process->running()) throw std::runtime_error("the `dockplan serve` it started exited");
+    if (Clock::now() > deadline) {
+      throw std::runtime_error("no plan service on domain " + std::to_string(domain) + " within " +
+                               std::to_string(wait_s) + " s");
+    }
+  }
+  return target;
+}
+
+// count requests on target; round trips (µs) appended unless warmup.
+void measure(Target& target, int count, bool record, std::chrono::nanoseconds timeout, int* failures) {
+  msg::PlanRequest request;
+  msg::PlanReply reply;
+  for (int r = 0; r < count; ++r) {
+    request.heading_rad(std::numbers::pi);
+    request.pitch_rad(0.0);
+    request.offset_m({0.1 * (r % 5 - 2), 0.1 * (r % 3 - 1)});
+    const auto start = Clock::now();
+    const transport::CallStatus status = target.client->call(request, reply, timeout);
+    const auto stop = Clock::now();
+    if (status != transport::CallStatus::kOk) {
+      ++*failures;
+      continue;
+    }
+    if (record) target.round_trips_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+  }
+}
+
+std::vector<std::string> serve_args(const BenchArgs& args, int domain, bool fixed_reply) {
+  std::vector<std::string> out{"dockplan", "serve", "--domain", std::to_string(domain), "--transport",
+                               args.dds.transport};
+  if (!args.analysis.empty()) out.insert(out.end(), {"--analysis", args.analysis});
+  if (!args.model.empty()) out.insert(out.end(), {"--model", args.model});
+  if (!args.study.empty()) out.insert(out.end(), {"--study", args.study});
+  if (!args.cache.empty()) out.insert(out.end(), {"--cache", args.cache});
+  if (fixed_reply) out.emplace_back("--fixed-reply");
+  return out;
+}
+
+int bench(const BenchArgs& args) {
+  if (args.requests < 1) throw std::invalid_argument("--requests = " + std::to_string(args.requests) + ": must be >= 1");
+  if (args.warmup < 0) throw std::invalid_argument("--warmup = " + std::to_string(args.warmup) + ": must be >= 0");
+  const transport::ParticipantOptions options = args.dds.options();
+  if (args.start_service && !args.dds.profile_file.empty()) {
+    throw std::invalid_argument("--start-service runs on the loopback profile: drop --dds-profile");
+  }
+  const bool with_baseline = args.start_service && args.baseline;
+  if (with_baseline && args.dds.domain + 1 > 232) throw std::invalid_argument("--domain: the baseline needs domain + 1 <= 232");
+  std::unique_ptr<ServiceProcess> plan_process, bare_process;
+  if (args.start_service) {
+    plan_process = std::make_unique<ServiceProcess>(serve_args(args, args.dds.domain, false));
+    if (with_baseline) bare_process = std::make_unique<ServiceProcess>(serve_args(args, args.dds.domain + 1, true));
+  }
+  Target plan = connect(options, args.dds.domain, plan_process.get(), args.start_service ? 600.0 : 5.0);
+  std::optional<Target> bare;
+  if (with_baseline) bare = connect(options, args.dds.domain + 1, bare_process.get(), 600.0);
+
+  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(args.timeout_s));
+  int failures = 0;
+  measure(plan, args.warmup, false, timeout, &failures);
+  if (bare) measure(*bare, args.warmup, false, timeout, &failures);
+  constexpr int kBlocks = 10;  // interleaved, so drift of the machine hits both alike
+  for (int b = 0; b < kBlocks; ++b) {
+    const int count = args.requests / kBlocks + (b < args.requests % kBlocks ? 1 : 0);
+    measure(plan, count, true, timeout, &failures);
+    if (bare) measure(*bare, count, true, timeout, &failures);
+  }
+  if (plan.round_trips_us.empty()) throw std::runtime_error("no request was answered");
+  const Stats plan_stats = stats(plan.round_trips_us);
+  std::optional<Stats> bare_stats;
+  if (bare && !bare->round_trips_us.empty()) bare_stats = stats(bare->round_trips_us);
+
+  if (args.json) {
+    nlohmann::json out = stats_json(plan_stats);
+    out["requests"] = plan.round_trips_us.size();
+    out["transport"] = args.dds.profile_file.empty() ? args.dds.transport : "profile";
+    out["failed_requests"] = failures;
+    out["bare_fastdds"] = bare_stats ? stats_json(*bare_stats) : nlohmann::json(nullptr);
+    out["peer_figure"] = {{"p50_us", 124}, {"p99_us", 201},
+                          {"what", "bare Fast DDS 2.9 request->reply, two processes, loopback (issue 6)"}};
+    out["targets"] = {{"p50_us", 250}, {"p99_us", 1000}};
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::printf("plan round trip over %s, %zu requests (%d failed): p50 %.1f us  p99 %.1f us  max %.1f us  mean %.1f us\n",
+                args.dds.describe().c_str(), plan.round_trips_us.size(), failures, plan_stats.p50_us,
+                plan_stats.p99_us, plan_stats.max_us, plan_stats.mean_us);
+    if (bare_stats) {
+      std::printf("bare Fast DDS round trip (same payload, no lookup), same run: p50 %.1f us  p99 %.1f us  max %.1f us\n",
+                  bare_stats->p50_us, bare_stats->p99_us, bare_stats->max_us);
+    }
+    std::printf("peer figure (issue 6): bare request->reply p50 124 us, p99 201 us; target: plan p50 <= 250 us, p99 <= 1000 us\n");
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Command add_plan_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* sub = app.add_subcommand("plan-bench", "Measure plan round-trip latency over DDS");
+  sub->add_option("--requests", args->requests, "measured requests")->capture_default_str();
+  sub->add_option("--warmup", args->warmup, "requests before measuring")->capture_default_str();
+  sub->add_option("--timeout", args->timeout_s, "per-request timeout, s")->capture_default_str();
+  sub->add_flag("--json", args->json, "print JSON (p50_us, p99_us, max_us, requests, transport)");
+  sub->add_flag("--start-service", args->start_service,
+                "start `dockplan serve` children on loopback (plan service on --domain, bare baseline on --domain + 1)");
+  sub->add_flag("!--no-baseline", args->baseline, "with --start-service: skip the bare Fast DDS baseline");
+  sub->add_option("--analysis", args->analysis, "with --start-service: the analysis.json to serve");
+  sub->add_option("--model", args->model, "with --start-service: the model to serve");
+  sub->add_option("--study", args->study, "with --start-service: the study to analyse");
+  sub->add_option("--cache", args->cache, "with --start-service: the analysis cache folder");
+  add_dds_flags(sub, &args->dds);
+  return {sub, [args]() { return bench(*args); }};
+}
+
+}  // namespace dockplan::apps
