@@ -36,19 +36,20 @@ struct BenchArgs {
   unsigned seed = 1;
   bool json = false;
   bool grid = false;
+  int grid_stride = 1;
 };
 
 // The grid comparison of the issue: heading 180°, pitch 0°, full mode, no clearance, a 0.1 m grid
 // over ±1.2 m. Per path: distinct poses of solve_all against a 64-seed Ipopt multi-start (the
 // same Halton seeds, each solved by the constrained solver, de-duplicated the same way).
-nlohmann::json grid_comparison(const solver::KinematicChain& chain) {
+nlohmann::json grid_comparison(const solver::KinematicChain& chain, int stride) {
   solver::DockingPoseOptions options;
   const solver::DockingPoseSolver solver(chain, nullptr, options);
   const auto direction = solver::ApproachDirection::FromDegrees(180, 0);
   const Eigen::Vector3d p_DR = chain.X_R_fixed("base_link").translation();
   int paths = 0, in_reach = 0, fewer = 0, ours_total = 0, ipopt_total = 0, more = 0;
-  for (int i = -12; i <= 12; ++i) {
-    for (int j = -12; j <= 12; ++j) {
+  for (int i = -12; i <= 12; i += stride) {
+    for (int j = -12; j <= 12; j += stride) {
       ++paths;
       const solver::ApproachPath path(direction, 0.1 * i, 0.1 * j, p_DR);
       if (solver.reach_check(path) == solver::NoPoseReason::kOutOfReach) continue;
@@ -67,9 +68,12 @@ nlohmann::json grid_comparison(const solver::KinematicChain& chain) {
       fewer += ours < ipopt.size() ? 1 : 0;
       more += ours > ipopt.size() ? 1 : 0;
     }
-    std::fprintf(stderr, "ik-bench --grid: row %d of 25\n", i + 13);
+    std::fprintf(stderr,
+                 "ik-bench --grid: row %d of 25: %d paths in reach so far, poses ours %d, "
+                 "ipopt64 %d, paths with fewer %d, more %d\n",
+                 i + 13, in_reach, ours_total, ipopt_total, fewer, more);
   }
-  return {{"grid_paths", paths},          {"grid_paths_in_reach", in_reach},
+  return {{"grid_stride", stride},         {"grid_paths", paths},          {"grid_paths_in_reach", in_reach},
           {"grid_poses_ours", ours_total}, {"grid_poses_ipopt64", ipopt_total},
           {"grid_paths_fewer_than_ipopt64", fewer}, {"grid_paths_more_than_ipopt64", more}};
 }
@@ -157,8 +161,16 @@ nlohmann::json series_json(const Series& s, std::size_t n) {
 }
 
 int run_bench(const BenchArgs& args) {
-  if (args.samples < 1) throw std::invalid_argument("--samples must be >= 1, got " + std::to_string(args.samples));
+  if (args.samples < 1 && !(args.grid && args.samples == 0)) {
+    throw std::invalid_argument("--samples must be >= 1 (0 only with --grid), got " +
+                                std::to_string(args.samples));
+  }
   const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  if (args.samples == 0) {
+    const nlohmann::json grid = grid_comparison(chain, args.grid_stride);
+    std::cout << grid.dump(2) << "\n";
+    return 0;
+  }
   int skipped = 0;
   const std::vector<Target> targets = make_targets(chain, args, &skipped);
   const std::size_t n = targets.size();
@@ -228,7 +240,7 @@ int run_bench(const BenchArgs& args) {
       {"kdl_success_rate", kdl.rate(n)},
       {"kdl_median_us", percentile(kdl.micros, 50)},
       {"kdl_p99_us", percentile(kdl.micros, 99)}};
-  if (args.grid) out.update(grid_comparison(chain));
+  if (args.grid) out.update(grid_comparison(chain, args.grid_stride));
   if (args.json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -268,6 +280,10 @@ Command add_ik_bench_command(CLI::App& app) {
   sub->add_flag("--grid", args->grid,
                 "Also compare distinct poses per path with a 64-seed Ipopt multi-start on the 0.1 m "
                 "grid of heading 180, pitch 0 (slow: minutes)");
+  sub->add_option("--grid-stride", args->grid_stride,
+                  "With --grid: every K-th path of the grid in u and v (K = 2: a 0.2 m sample)")
+      ->check(CLI::Range(1, 12))
+      ->capture_default_str();
   sub->add_flag("--json", args->json, "Print JSON");
   return {sub, [args] { return run_bench(*args); }};
 }
