@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and run dockplan on the reference arm.
+# The main job: set up, build, and run the quick dockability study on the reference arm into
+# ./dockplan-out/ (analysis.json, summary.txt, SVG figures).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
-./build/apps/dockplan model models/reference_5dof.urdf
+./build/apps/dockplan analyze
+cat dockplan-out/summary.txt
