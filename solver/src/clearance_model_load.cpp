@@ -14,19 +14,12 @@
 
 #include "clearance_body.hpp"
 #include "dockplan/solver/model_error.hpp"
+#include "urdf_pose.hpp"
 
 namespace dockplan::solver {
 namespace {
 
-Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
-  return X;
-}
+using internal::to_isometry;
 
 using LinkPair = std::pair<std::string, std::string>;
 LinkPair ordered(const std::string& a, const std::string& b) {

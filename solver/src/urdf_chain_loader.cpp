@@ -15,6 +15,7 @@
 #include "dockplan/solver/joint_limits_yaml.hpp"
 #include "dockplan/solver/kinematic_chain.hpp"
 #include "dockplan/solver/model_error.hpp"
+#include "urdf_pose.hpp"
 
 namespace dockplan::solver {
 namespace {
@@ -53,15 +54,7 @@ std::string strip_newlines(std::string s) {
   return s;
 }
 
-Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
-  return X;
-}
+using internal::to_isometry;
 
 class ChainBuilder {
  public:

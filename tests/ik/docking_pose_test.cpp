@@ -15,20 +15,11 @@
 namespace dockplan::solver {
 namespace {
 
+using dockplan::testing::random_config;
 using dockplan::testing::reference_chain;
 using ::testing::HasSubstr;
 
 Eigen::Vector3d reference_point() { return reference_chain().X_R_fixed("base_link").translation(); }
-
-JointVector random_config(std::mt19937_64& rng) {
-  const KinematicChain& chain = reference_chain();
-  JointVector q(chain.dof());
-  for (int i = 0; i < chain.dof(); ++i) {
-    q[i] = std::uniform_real_distribution<double>(chain.joint(i).limits.lower,
-                                                  chain.joint(i).limits.upper)(rng);
-  }
-  return q;
-}
 
 // The path and roll whose grasp frame the TCP has at q.
 struct Target {

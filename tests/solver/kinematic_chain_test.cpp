@@ -15,22 +15,13 @@
 namespace dockplan::solver {
 namespace {
 
+using dockplan::testing::random_config;
 using dockplan::testing::reference_chain;
 constexpr double kPi = std::numbers::pi;
 
 JointVector config(double slew, double shoulder, double elbow, double wrist_yaw, double wrist_roll) {
   JointVector q(5);
   q << slew, shoulder, elbow, wrist_yaw, wrist_roll;
-  return q;
-}
-
-JointVector random_config(std::mt19937_64& rng) {
-  const KinematicChain& chain = reference_chain();
-  JointVector q(chain.dof());
-  for (int i = 0; i < chain.dof(); ++i) {
-    q[i] = std::uniform_real_distribution<double>(chain.joint(i).limits.lower,
-                                                  chain.joint(i).limits.upper)(rng);
-  }
   return q;
 }
 
