@@ -8,3 +8,11 @@ dockplan_test(plan_service_test
   SOURCES plan_service_test.cpp plan_conversions_test.cpp
   DEPENDS dockplan::transport
   LABELS dds)
+
+# Two processes: spawns the built `dockplan` (serve, plan, plan-bench).
+dockplan_test(serve_process_test
+  SOURCES serve_process_test.cpp
+  DEPENDS dockplan::transport nlohmann_json::nlohmann_json
+  LABELS dds)
+target_compile_definitions(serve_process_test PRIVATE DOCKPLAN_EXECUTABLE="$<TARGET_FILE:dockplan>")
+add_dependencies(serve_process_test dockplan)

@@ -29,9 +29,12 @@ namespace dockplan::transport {
 
 /// Settings of ServiceServer; defaults in brackets.
 struct ServiceServerOptions {
-  /// How long a reply waits for the requester's reply reader to match before it is sent anyway
-  /// (the service race of notes/fastdds-2.9.md), s [0.5]. Blocks only that requester's reply.
-  double reply_match_wait_s = 0.5;
+  /// How long a reply waits for the requester's reply reader to match (the service race of
+  /// notes/fastdds-2.9.md: the request can arrive before discovery has matched our reply writer
+  /// to the requester's reader, and a volatile reader never gets a reply written before it
+  /// matched), s [10]. The reply is held, not the service: it goes out when the reader matches;
+  /// past the wait it is dropped and counted in unmatched_replies().
+  double reply_match_wait_s = 10.0;
 };
 
 /// Answers requests with a handler that runs on the Fast DDS listener thread, one at a time.
@@ -47,7 +50,8 @@ class ServiceServer {
   ServiceServer(Participant& participant, Handler handler, const ServiceServerOptions& options = {})
       : options_(options),
         handler_(std::move(handler)),
-        replies_(participant, Service::kReplyTopic, qos::kService),
+        replies_(participant, Service::kReplyTopic, qos::kService,
+                 [this](const Guid& reader) { flush_held(reader); }),
         requests_(participant, Service::kRequestTopic, qos::kService,
                   [this](Request& request, const eprosima::fastdds::dds::SampleInfo& info) {
                     answer(request, info);
@@ -55,7 +59,7 @@ class ServiceServer {
 
   /// Requests answered so far.
   std::uint64_t served() const { return served_.load(); }
-  /// Replies sent before the requester's reply reader matched (they may be lost).
+  /// Replies dropped because the requester's reply reader did not match in time.
   std::uint64_t unmatched_replies() const { return unmatched_.load(); }
   /// Replies Fast DDS refused to write.
   std::uint64_t failed_writes() const { return failed_writes_.load(); }
@@ -64,17 +68,11 @@ class ServiceServer {
  private:
   void answer(const Request& request, const eprosima::fastdds::dds::SampleInfo& info) {
     using namespace eprosima::fastrtps::rtps;
-    // ROS 2 clients put their reply reader's GUID here; other clients leave it unknown.
-    Guid reply_reader = info.related_sample_identity.writer_guid();
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(options_.reply_match_wait_s));
-    const bool matched = reply_reader != GUID_t::unknown()
-                             ? replies_.matched().wait_for_peer(reply_reader, deadline)
-                             : replies_.matched().wait_for_count(1, deadline);
-    if (!matched) ++unmatched_;
-    if (reply_reader == GUID_t::unknown()) reply_reader = info.sample_identity.writer_guid();
-
+    // ROS 2 (and our) clients put their reply reader's GUID here; other clients leave it unknown.
+    const Guid requester_reader = info.related_sample_identity.writer_guid();
+    const Guid reply_reader = requester_reader != GUID_t::unknown()
+                                  ? requester_reader
+                                  : info.sample_identity.writer_guid();
     reply_ = Reply();
     try {
       handler_(request, reply_);
@@ -87,12 +85,63 @@ class ServiceServer {
     params.related_sample_identity(
         SampleIdentity().writer_guid(reply_reader).sequence_number(info.sample_identity.sequence_number()));
     ++served_;  // before the write: a client that has its reply sees it counted
+    {
+      std::lock_guard lock(held_mutex_);
+      drop_expired();
+      // Without a known reader GUID (another vendor's client) there is nothing to wait for.
+      if (requester_reader != GUID_t::unknown() && !replies_.matched().contains(requester_reader)) {
+        held_.push_back({requester_reader, reply_, params, std::chrono::steady_clock::now() + wait()});
+        return;
+      }
+    }
     if (!replies_.write(reply_, params)) ++failed_writes_;
   }
+
+  std::chrono::steady_clock::duration wait() const {
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(options_.reply_match_wait_s));
+  }
+
+  void drop_expired() {
+    const auto now = std::chrono::steady_clock::now();
+    const auto expired = std::remove_if(held_.begin(), held_.end(),
+                                        [&](const Held& h) { return h.deadline < now; });
+    unmatched_ += static_cast<std::uint64_t>(held_.end() - expired);
+    held_.erase(expired, held_.end());
+  }
+
+  // Called when a reader matches the reply writer: send it the replies held for it.
+  void flush_held(const Guid& reader) {
+    std::vector<Held> ready;
+    {
+      std::lock_guard lock(held_mutex_);
+      drop_expired();
+      for (auto it = held_.begin(); it != held_.end();) {
+        if (it->reader == reader) {
+          ready.push_back(std::move(*it));
+          it = held_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    }
+    for (Held& h : ready) {
+      if (!replies_.write(h.reply, h.params)) ++failed_writes_;
+    }
+  }
+
+  struct Held {
+    Guid reader;
+    Reply reply;
+    eprosima::fastrtps::rtps::WriteParams params;
+    std::chrono::steady_clock::time_point deadline;
+  };
 
   ServiceServerOptions options_;
   Handler handler_;
   Reply reply_;
+  std::mutex held_mutex_;
+  std::vector<Held> held_;  // replies waiting for their requester's reader to match
   std::atomic<std::uint64_t> served_{0};
   std::atomic<std::uint64_t> unmatched_{0};
   std::atomic<std::uint64_t> failed_writes_{0};

@@ -59,8 +59,11 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   using Sample = typename PubSubType::type;
 
   /// Throws TransportError when Fast DDS refuses the writer (QoS inconsistent with the profile).
-  Writer(Participant& participant, std::string_view topic_name, const TopicQos& topic_qos)
-      : participant_(participant) {
+  /// on_matched, when given, is called (on a Fast DDS discovery thread) with each newly matched
+  /// reader's GUID, after matched() counts it.
+  Writer(Participant& participant, std::string_view topic_name, const TopicQos& topic_qos,
+         std::function<void(const Guid&)> on_matched = {})
+      : participant_(participant), on_matched_(std::move(on_matched)) {
     const std::string name(topic_name);
     auto* topic = participant.topic(name, new PubSubType());
     writer_ = participant.publisher()->create_datawriter(topic, WriterQos(topic_qos), this,
@@ -87,9 +90,13 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
     matched_.update(status.last_subscription_handle, status.current_count_change);
+    if (on_matched_ && status.current_count_change > 0) {
+      on_matched_(eprosima::fastrtps::rtps::iHandle2GUID(status.last_subscription_handle));
+    }
   }
 
   Participant& participant_;
+  std::function<void(const Guid&)> on_matched_;
   MatchedPeers matched_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };

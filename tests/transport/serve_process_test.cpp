@@ -1,0 +1,329 @@
+// `dockplan serve` as its own process: round trip, clean shutdown on SIGTERM (its /dev/shm
+// segments gone), restart while clients keep asking, a client process killed mid-request, and
+// the `plan` and `plan-bench` commands. Processes are bounded in count and time, loopback only,
+// and whatever a killed process leaves in /dev/shm is removed here.
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "dockplan/planner/analysis_cache.hpp"
+#include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/transport/participant.hpp"
+#include "dockplan/transport/plan_service.hpp"
+#include "small_analysis.hpp"
+#include "test_domain.hpp"
+
+extern char** environ;
+
+namespace dockplan {
+namespace {
+
+using namespace std::chrono_literals;
+using transport::CallStatus;
+
+/// A child process, SIGKILLed at destruction if still running.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args) : baseline_(segments_of("self")) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~Child() {
+    if (pid_ > 0 && !exited_) {
+      if (segments_.empty()) note_segments();
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+      remove_segments();
+    }
+  }
+  pid_t pid() const { return pid_; }
+  bool running() {
+    if (exited_) return false;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) exited_ = true, status_ = status;
+    return !exited_;
+  }
+  /// Sends sig and waits up to timeout; the exit status, or -1 when it did not exit.
+  int stop(int sig, std::chrono::seconds timeout) {
+    kill(pid_, sig);
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (running() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+    return exited_ ? status_ : -1;
+  }
+  /// The per-participant /dev/shm segments the process has mapped (shared port segments, which
+  /// other live participants use too, excluded).
+  std::set<std::string> participant_segments() const {
+    return segments_of(std::to_string(pid_));
+  }
+  /// The same for any process ("self" for this one).
+  static std::set<std::string> segments_of(const std::string& pid) {
+    std::ifstream maps("/proc/" + pid + "/maps");
+    std::set<std::string> out;
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find("/dev/shm/");
+      if (at == std::string::npos) continue;
+      const std::string path = line.substr(at);
+      if (path.find("fastrtps_port") != std::string::npos) continue;
+      out.insert(path);
+      out.insert(path + "_el");
+    }
+    return out;
+  }
+  /// Remembers the segments now, to remove them after a kill.
+  /// Remembers the segments it created, to remove them after a kill: those it maps that did not
+  /// exist in this process before it started (it maps ours too, to read what we send).
+  void note_segments() {
+    for (const auto& path : participant_segments()) {
+      if (baseline_.count(path) == 0) segments_.insert(path);
+    }
+  }
+  const std::set<std::string>& noted_segments() const { return segments_; }
+  void remove_segments() {
+    for (const auto& path : segments_) std::filesystem::remove(path);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int status_ = 0;
+  std::set<std::string> baseline_;  // this process's segments before the child started
+  std::set<std::string> segments_;
+};
+
+// The names in /dev/shm that some process maps now.
+std::set<std::string> mapped_shm() {
+  std::set<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string pid = entry.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream maps(entry.path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find("/dev/shm/");
+      if (at != std::string::npos) out.insert(line.substr(at + 9));
+    }
+  }
+  return out;
+}
+
+std::set<std::string> shm_port_names() {
+  std::set<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find("fastrtps_port") != std::string::npos) out.insert(name);
+  }
+  return out;
+}
+
+class ServeProcessTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ports_before = shm_port_names();
+    analysis.model_sha256 = planner::file_sha256(testing::reference_urdf());
+    dir = std::filesystem::temp_directory_path() /
+          ("dockplan-serve-test-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    analysis_file = (dir / "analysis.json").string();
+    std::ofstream out(analysis_file);
+    planner::write_analysis_json(analysis, out);
+  }
+  // Fast DDS 2.9 leaves a port segment behind when its listener stops while another process
+  // still sends to it (a service stopped or killed under its clients). Remove the port segments
+  // that appeared during this test and that no process maps any more.
+  void TearDown() override {
+    std::filesystem::remove_all(dir);
+    const std::set<std::string> mapped = mapped_shm();
+    for (const auto& name : shm_port_names()) {
+      std::string port = name;
+      if (port.rfind("sem.", 0) == 0) port = port.substr(4);
+      for (const char* suffix : {"_mutex", "_el"}) {
+        if (port.size() > std::strlen(suffix) && port.ends_with(suffix)) port.resize(port.size() - std::strlen(suffix));
+      }
+      if (ports_before.count(name) != 0 || mapped.count(port) != 0) continue;
+      std::filesystem::remove(std::filesystem::path("/dev/shm") / name);
+    }
+  }
+
+  std::set<std::string> ports_before;
+
+  std::unique_ptr<Child> serve(const std::string& transport = "shm") {
+    return std::make_unique<Child>(std::vector<std::string>{
+        DOCKPLAN_EXECUTABLE, "serve", "--model", testing::reference_urdf(), "--analysis",
+        analysis_file, "--domain", std::to_string(domain), "--transport", transport});
+  }
+  transport::ParticipantOptions options() const {
+    transport::ParticipantOptions o;
+    o.domain_id = domain;
+    return o;
+  }
+  // Runs a dockplan command to completion (bounded by its own --timeout) and returns its output
+  // and exit code.
+  std::pair<std::string, int> run(const std::string& args) {
+    const std::string command = std::string(DOCKPLAN_EXECUTABLE) + " " + args + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+    const int status = pclose(pipe);
+    return {output, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+  }
+
+  int domain = testing::claim_test_domain();
+  solver::KinematicChain chain = testing::reference_chain();
+  planner::Analysis analysis = testing::small_analysis(chain);
+  std::filesystem::path dir;
+  std::string analysis_file;
+};
+
+// The client asks before the service process is up; the reply equals the in-process lookup;
+// SIGTERM ends the service with status 0 and its shared-memory segments gone.
+TEST_F(ServeProcessTest, RoundTripAndCleanShutdown) {
+  transport::Participant participant(options(), "client");
+  transport::PlanClient client(participant);
+  auto service = serve();
+  const planner::PlanQuery query = testing::query(std::numbers::pi, 0.0, Eigen::Vector2d(0.1, 0.0));
+  const transport::PlanResult result = client.plan(query, 30s);
+  ASSERT_EQ(result.call, CallStatus::kOk) << transport::to_string(result.call);
+  const planner::PlanLookup lookup(analysis, chain);
+  const planner::PlanAnswer expected = lookup.answer(query);
+  EXPECT_EQ(result.answer.status, planner::PlanStatus::kOk);
+  ASSERT_TRUE(result.answer.nominal && result.answer.at_offset);
+  EXPECT_EQ(result.answer.nominal->q, expected.nominal->q);
+  EXPECT_EQ(result.answer.at_offset->metric_mps, expected.at_offset->metric_mps);
+  EXPECT_EQ(result.answer.model_sha256, analysis.model_sha256);
+
+  service->note_segments();  // the ones it created (it also maps ours, to read our requests)
+  const std::set<std::string> segments = service->noted_segments();
+  EXPECT_FALSE(segments.empty()) << "the service should use shared memory";
+  const int status = service->stop(SIGTERM, 10s);
+  ASSERT_NE(status, -1) << "serve did not exit within 10 s of SIGTERM";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  for (const auto& path : segments) EXPECT_FALSE(std::filesystem::exists(path)) << path;
+}
+
+// A service process is stopped and another started while two clients keep asking: requests in
+// the gap fail with a status, none gets a wrong reply, and asking resumes.
+TEST_F(ServeProcessTest, RestartWhileClientsKeepAsking) {
+  transport::Participant participant(options(), "clients");
+  auto service = serve();
+  std::atomic<bool> stop{false}, restarted{false};
+  std::atomic<int> wrong{0}, ok_after{0};
+  std::vector<std::thread> threads;
+  std::vector<std::unique_ptr<transport::PlanClient>> clients;
+  for (int c = 0; c < 2; ++c) clients.push_back(std::make_unique<transport::PlanClient>(participant));
+  for (int c = 0; c < 2; ++c) {
+    threads.emplace_back([&, c] {
+      msg::PlanRequest request;
+      msg::PlanReply reply;
+      while (!stop) {
+        request.heading_rad(std::numbers::pi);
+        request.offset_m({0.1 * c, 0.0});
+        if (clients[c]->call(request, reply, 1s) != CallStatus::kOk) continue;
+        const bool right = reply.id().client_id() == clients[c]->client_id() &&
+                           reply.id().sequence_number() == request.id().sequence_number() &&
+                           reply.metric_mps() == testing::small_metric(0, 2 + c, 2);
+        if (!right) ++wrong;
+        if (right && restarted) ++ok_after;
+      }
+    });
+  }
+  ASSERT_TRUE(clients[0]->wait_for_service(30s));
+  std::this_thread::sleep_for(300ms);
+  EXPECT_NE(service->stop(SIGTERM, 10s), -1);
+  service = serve();
+  restarted = true;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (ok_after < 100 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  stop = true;
+  for (auto& t : threads) t.join();
+  EXPECT_GE(ok_after.load(), 100);
+  EXPECT_EQ(wrong.load(), 0);
+}
+
+// A client process (plan-bench, asking as fast as it can) is killed with SIGKILL mid-request;
+// the service keeps answering the others.
+TEST_F(ServeProcessTest, ClientKilledMidRequest) {
+  transport::Participant participant(options(), "server");
+  const planner::PlanLookup lookup(analysis, chain);
+  transport::PlanServer server(participant, lookup);
+  {
+    Child doomed({DOCKPLAN_EXECUTABLE, "plan-bench", "--requests", "100000000", "--warmup", "0",
+                  "--domain", std::to_string(domain)});
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (server.service().served() < 200 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(5ms);
+    }
+    ASSERT_GE(server.service().served(), 200u) << "the client process never got going";
+    doomed.note_segments();
+  }  // SIGKILL here, mid-request (it asks back to back), and its segments removed
+  transport::Participant other_participant(options(), "survivor");
+  transport::PlanClient survivor(other_participant);
+  for (int r = 0; r < 50; ++r) {
+    const transport::PlanResult result = survivor.plan(testing::query(std::numbers::pi, 0.0), 10s);
+    ASSERT_EQ(result.call, CallStatus::kOk) << "request " << r;
+    EXPECT_EQ(result.answer.status, planner::PlanStatus::kOk);
+  }
+  EXPECT_EQ(survivor.stray_replies(), 0u);
+  EXPECT_EQ(server.service().failed_writes(), 0u);
+}
+
+TEST_F(ServeProcessTest, PlanCommandPrintsTheReply) {
+  auto service = serve("udp");
+  const auto [output, code] =
+      run("plan --heading 180 --pitch 0 --offset 0.1 0 --json --timeout 30 --transport udp --domain " +
+          std::to_string(domain));
+  ASSERT_EQ(code, 0) << output;
+  const auto json = nlohmann::json::parse(output);
+  EXPECT_EQ(json["status"], "ok");
+  EXPECT_EQ(json["study"], "small");
+  EXPECT_DOUBLE_EQ(json["at_offset"]["metric_mps"].get<double>(), testing::small_metric(0, 3, 2));
+  EXPECT_EQ(json["nominal_pose"]["q"].size(), static_cast<std::size_t>(chain.dof()));
+  const auto [bad, bad_code] = run("plan --heading 180 --pitch 95 --timeout 5 --domain " + std::to_string(domain));
+  EXPECT_EQ(bad_code, 1) << bad;
+  EXPECT_NE(bad.find("pitch_rad"), std::string::npos) << bad;
+}
+
+TEST_F(ServeProcessTest, PlanCommandWithoutServiceFailsClearly) {
+  const auto [output, code] = run("plan --heading 180 --timeout 0.5 --domain " + std::to_string(domain));
+  EXPECT_EQ(code, 2) << output;
+  EXPECT_NE(output.find("no plan service answered within 0.5 s"), std::string::npos) << output;
+}
+
+TEST_F(ServeProcessTest, PlanBenchReportsItsFigures) {
+  const auto [output, code] = run("plan-bench --start-service --model " + testing::reference_urdf() +
+                                  " --analysis " + analysis_file +
+                                  " --requests 200 --warmup 20 --json --domain " + std::to_string(domain));
+  ASSERT_EQ(code, 0) << output;
+  const auto json = nlohmann::json::parse(output.substr(output.find('{')));
+  EXPECT_EQ(json["requests"], 200);
+  EXPECT_EQ(json["transport"], "shm");
+  EXPECT_EQ(json["failed_requests"], 0);
+  for (const char* key : {"p50_us", "p99_us", "max_us"}) {
+    EXPECT_GT(json[key].get<double>(), 0.0) << key;
+    EXPECT_GT(json["bare_fastdds"][key].get<double>(), 0.0) << key;
+  }
+  EXPECT_LE(json["p50_us"].get<double>(), json["p99_us"].get<double>());
+}
+
+}  // namespace
+}  // namespace dockplan
