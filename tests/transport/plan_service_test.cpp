@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <gtest/gtest.h>
 
 #include "dockplan/transport/participant.hpp"
@@ -263,6 +264,27 @@ TEST(ParticipantOptions, BadValuesNameTheField) {
   options.profile_file = "/nonexistent/profile.xml";
   EXPECT_THROW(transport::Validate(options), transport::TransportError);
   EXPECT_THROW(transport::ParseLoopbackTransport("tcp"), transport::TransportError);
+}
+
+}  // namespace
+}  // namespace dockplan
+
+namespace dockplan {
+namespace {
+
+// The shipped vehicle-LAN example loads and says what its comments say (no participant is
+// created from it: it would talk to the LAN).
+TEST(VehicleLanProfile, LoadsWithoutBuiltinTransportsOrMulticast) {
+  transport::ParticipantOptions options;
+  options.profile_file = std::string(DOCKPLAN_SOURCE_DIR) + "/models/dds/vehicle_lan.xml";
+  const auto qos = transport::ProfileParticipantQos(options);
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  EXPECT_EQ(qos.transport().user_transports.size(), 2u);
+  EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), 2u);
+  EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.leaseDuration.seconds, 3);
+  EXPECT_TRUE(qos.wire_protocol().builtin.avoid_builtin_multicast);
+  options.profile_name = "no_such_profile";
+  EXPECT_THROW(transport::ProfileParticipantQos(options), transport::TransportError);
 }
 
 }  // namespace

@@ -139,6 +139,22 @@ dds::DomainParticipantQos LoopbackParticipantQos(const ParticipantOptions& optio
   return qos;
 }
 
+dds::DomainParticipantQos ProfileParticipantQos(const ParticipantOptions& options) {
+  Validate(options);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+    throw TransportError("dds-profile: '" + options.profile_file +
+                         "' is not a valid Fast DDS XML profiles file");
+  }
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options.profile_name, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw TransportError("dds-profile-name: '" + options.profile_file +
+                         "' has no participant profile named '" + options.profile_name + "'");
+  }
+  return qos;
+}
+
 Participant::Participant(const ParticipantOptions& options, const std::string& name)
     : domain_id_(options.domain_id) {
   Validate(options);
@@ -147,15 +163,7 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
   if (options.profile_file.empty()) {
     qos = LoopbackParticipantQos(options, name);
   } else {
-    if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
-      throw TransportError("dds-profile: '" + options.profile_file +
-                           "' is not a valid Fast DDS XML profiles file");
-    }
-    if (factory->get_participant_qos_from_profile(options.profile_name, qos) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw TransportError("dds-profile-name: '" + options.profile_file +
-                           "' has no participant profile named '" + options.profile_name + "'");
-    }
+    qos = ProfileParticipantQos(options);
     if (qos.name().to_string().empty()) qos.name(name);
   }
   if (qos.wire_protocol().participant_id < 0) {

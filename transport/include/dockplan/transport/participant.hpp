@@ -59,6 +59,10 @@ struct ParticipantOptions {
 eprosima::fastdds::dds::DomainParticipantQos LoopbackParticipantQos(
     const ParticipantOptions& options, const std::string& name);
 
+/// The participant QoS of options.profile_name in options.profile_file (Fast DDS XML). Throws
+/// TransportError naming the file or the profile when it cannot be used.
+eprosima::fastdds::dds::DomainParticipantQos ProfileParticipantQos(const ParticipantOptions& options);
+
 /// A participant with one publisher and one subscriber, owning every entity created from it.
 /// Destruction deletes them all (which is what removes its /dev/shm segments). Not copyable.
 class Participant {
