@@ -24,6 +24,7 @@
 
 #include "command.hpp"
 #include "dds_options.hpp"
+#include "latency_stats.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
 
@@ -81,16 +82,11 @@ struct Stats {
   double p50_us, p99_us, max_us, mean_us;
 };
 
-double nearest_rank(const std::vector<double>& sorted, double p) {
-  const double rank = std::ceil(p / 100.0 * static_cast<double>(sorted.size()));
-  return sorted[static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(sorted.size()))) - 1];
-}
-
 Stats stats(std::vector<double> us) {
   std::sort(us.begin(), us.end());
   double sum = 0.0;
   for (double v : us) sum += v;
-  return {nearest_rank(us, 50), nearest_rank(us, 99), us.back(), sum / static_cast<double>(us.size())};
+  return {percentile_of_sorted(us, 50), percentile_of_sorted(us, 99), us.back(), sum / static_cast<double>(us.size())};
 }
 
 nlohmann::json stats_json(const Stats& s) {
