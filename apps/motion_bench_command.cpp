@@ -32,6 +32,7 @@ struct BenchArgs {
   int interception_cases = 100;
   int segments = solver::TimeOptimalOptions{}.segments;
   std::string mesh = "aligned";
+  std::string formulation = "condensed";
   unsigned seed = 5;
   bool json = false;
 };
@@ -79,7 +80,8 @@ double thread_cpu_ms() {
 }
 
 struct PointToPoint {
-  std::vector<double> gaps, ipopt_ms, ipopt_cpu_ms, analytic;
+  std::vector<double> gaps, ipopt_ms, ipopt_cpu_ms, analytic, iterations;
+  int resolves = 0;  // condensed: cases that needed a second solve with position rows
   int limits_ok = 0;
   int failures = 0;
 };
@@ -89,6 +91,8 @@ PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLim
   options.segments = args.segments;
   options.mesh = args.mesh == "uniform" ? solver::MeshPolicy::kUniform
                                         : solver::MeshPolicy::kProfileAligned;
+  options.formulation = args.formulation == "full-state" ? solver::Formulation::kFullState
+                                                         : solver::Formulation::kCondensed;
   solver::TimeOptimalMotion motion(limits, options);
   std::mt19937_64 rng(args.seed);
   PointToPoint out;
@@ -109,6 +113,8 @@ PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLim
     }
     out.gaps.push_back((result.duration_s - profile.duration()) / profile.duration());
     out.ipopt_ms.push_back(result.solve_ms);
+    out.iterations.push_back(result.iterations);
+    out.resolves += result.solves > 1 ? 1 : 0;
     out.limits_ok += result.limits.ok ? 1 : 0;
   }
   return out;
@@ -195,6 +201,10 @@ int run(const BenchArgs& args) {
       {"cases", args.cases},
       {"segments", args.segments},
       {"mesh", args.mesh},
+      {"formulation", args.formulation},
+      {"iterations_median", percentile(p2p.iterations, 50)},
+      {"iterations_max", max_of(p2p.iterations)},
+      {"resolves", p2p.resolves},
       {"failures", p2p.failures},
       {"limits_ok", p2p.limits_ok},
       {"gap_min", min_of(p2p.gaps)},
@@ -222,9 +232,11 @@ int run(const BenchArgs& args) {
   }
   std::printf("motion-bench %s (%s build, 1 thread, seed %u)\n", chain.model_name().c_str(), kBuild,
               args.seed);
-  std::printf("point-to-point, %d rest-to-rest cases, %d segments (%s mesh): %d failures, %d with "
-              "limits ok\n", args.cases, args.segments, args.mesh.c_str(), p2p.failures,
-              p2p.limits_ok);
+  std::printf("point-to-point, %d rest-to-rest cases, %d segments (%s mesh, %s): %d failures, %d "
+              "with limits ok\n", args.cases, args.segments, args.mesh.c_str(),
+              args.formulation.c_str(), p2p.failures, p2p.limits_ok);
+  std::printf("  Ipopt iterations: median %.0f  max %.0f; %d cases solved again with position "
+              "rows\n", percentile(p2p.iterations, 50), max_of(p2p.iterations), p2p.resolves);
   std::printf("  gap (T_ipopt - T*)/T*: min %.3e  median %.3e  p99 %.3e  max %.3e\n",
               min_of(p2p.gaps), percentile(p2p.gaps, 50), percentile(p2p.gaps, 99),
               max_of(p2p.gaps));
@@ -256,6 +268,10 @@ Command add_motion_bench_command(CLI::App& app) {
   sub->add_option("--segments", args->segments, "Transcription segments")->capture_default_str();
   sub->add_option("--mesh", args->mesh, "Knots: aligned (to the analytic profile) or uniform")
       ->check(CLI::IsMember({"aligned", "uniform"}))
+      ->capture_default_str();
+  sub->add_option("--formulation", args->formulation,
+                  "Transcription variables: condensed (T and accelerations) or full-state")
+      ->check(CLI::IsMember({"condensed", "full-state"}))
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   sub->add_flag("--json", args->json,

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <mutex>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <IpIpoptApplication.hpp>
@@ -444,18 +447,380 @@ class TranscriptionNlp : public Ipopt::TNLP {
   std::vector<double> scratch_;
 };
 
+// Which rows of a joint the condensed formulation carries (bits of a per-joint mask).
+constexpr char kPositionRows = 1;
+constexpr char kVelocityRows = 2;
+
+// Rest to rest, a joint whose mean speed over the warm start's T is below this fraction of its
+// limit starts without knot velocity rows: the barrier keeps its accelerations away from their
+// bounds, so its peak speed stays near 1.5–2 times the mean (a margin the check below backs).
+constexpr double kVelocityRowsMeanSpeed = 0.5;
+
+// The condensed formulation (see the header): x = [T, a_{k,i} at 1 + k·n + i]. Every row has the
+// form r = c0 + c1·T + c2/T + c3/T² + T^p Σ_j coef_j a_{j,i} for one joint i and p in {0, 1, 2},
+// so one evaluator serves the end rows (p = 0, divided by T or T² to keep them linear in a), the
+// knot velocities (p = 1) and the knot and Bézier positions (p = 2).
+class CondensedNlp : public Ipopt::TNLP {
+ public:
+  // shape: the row mask of each variable slot, joints with more rows first (see shape_of()).
+  CondensedNlp(int dof, int segments, std::vector<char> shape)
+      : n_(dof), N_(segments), shape_(std::move(shape)) {}
+
+  bool same_structure(int dof, int segments, const std::vector<char>& shape) const {
+    return dof == n_ && segments == N_ && shape == shape_;
+  }
+
+  // Rebuilds the rows' coefficients from the problem: the structure depends on n, N and the
+  // shape only, so problems whose joints need rows differently share it (and Ipopt's symbolic
+  // state) once their joints are put into slots by mask. Reuses the vectors' storage.
+  void attach(const TranscriptionProblem* p, const std::vector<int>* joint_of_slot,
+              TranscriptionSolution* out) {
+    problem_ = p;
+    out_ = out;
+    if (p == nullptr) return;
+    joint_of_slot_ = *joint_of_slot;
+    slot_of_joint_.resize(static_cast<std::size_t>(n_));
+    for (int s = 0; s < n_; ++s) slot_of_joint_[static_cast<std::size_t>(joint_of_slot_[static_cast<std::size_t>(s)])] = s;
+    rows_.clear();
+    coefs_.clear();
+    const Eigen::VectorXd& sigma = p->fractions;
+    tau_.resize(static_cast<std::size_t>(N_ + 1));
+    tau_[0] = 0.0;
+    for (int k = 0; k < N_; ++k) tau_[static_cast<std::size_t>(k + 1)] = tau_[static_cast<std::size_t>(k)] + sigma[k];
+    const MotionLimits& L = *p->limits;
+    const double shrink = 1.0 - p->limit_margin;
+    const auto add = [&](int slot, int power, double c0, double c1, double c2, double c3,
+                         double lo, double hi, int count, auto coef) {
+      rows_.push_back({slot, power, static_cast<int>(coefs_.size()), count, c0, c1, c2, c3, lo, hi});
+      for (int j = 0; j < count; ++j) coefs_.push_back(coef(j));
+    };
+    for (int slot = 0; slot < n_; ++slot) {
+      const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
+      // Σ σ_j a_j + (q̇_0 − q̇_f)/T = 0: the end velocity, divided by T.
+      add(slot, 0, 0.0, 0.0, p->v0[i] - p->vf[i], 0.0, 0.0, 0.0, N_,
+          [&](int j) { return sigma[j]; });
+    }
+    for (int slot = 0; slot < n_; ++slot) {
+      const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
+      // Σ σ_j (1 − τ_j − σ_j/2) a_j + q̇_0/T + (q_0 − q_f)/T² = 0: the end position, divided by T².
+      add(slot, 0, 0.0, 0.0, p->v0[i], p->q0[i] - p->qf[i], 0.0, 0.0, N_, [&](int j) {
+        return sigma[j] * (1.0 - tau_[static_cast<std::size_t>(j)] - 0.5 * sigma[j]);
+      });
+    }
+    for (int slot = 0; slot < n_; ++slot) {
+      if (!(shape_[static_cast<std::size_t>(slot)] & kVelocityRows)) continue;
+      const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
+      const double vmax = L.velocity[i] * shrink;
+      for (int k = 1; k < N_; ++k) {
+        add(slot, 1, p->v0[i], 0.0, 0.0, 0.0, -vmax, vmax, k, [&](int j) { return sigma[j]; });
+      }
+    }
+    for (int slot = 0; slot < n_; ++slot) {
+      if (!(shape_[static_cast<std::size_t>(slot)] & kPositionRows)) continue;
+      const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
+      const double span = L.upper[i] - L.lower[i];
+      const double inset = std::isfinite(span) ? 0.5 * p->limit_margin * span : 0.0;
+      const double lo = finite_or_inf(L.lower[i] + inset), hi = finite_or_inf(L.upper[i] - inset);
+      for (int k = 0; k < N_; ++k) {
+        const double tk = tau_[static_cast<std::size_t>(k)];
+        // The Bézier middle point of segment k, q_k + h_k q̇_k / 2 ...
+        add(slot, 2, p->q0[i], p->v0[i] * (tk + 0.5 * sigma[k]), 0.0, 0.0, lo, hi, k, [&](int j) {
+          return sigma[j] * (tk - tau_[static_cast<std::size_t>(j)] - 0.5 * sigma[j]) +
+                 0.5 * sigma[k] * sigma[j];
+        });
+        // ... and its end knot q_{k+1} (q_N is the fixed target).
+        if (k + 1 < N_) {
+          const double te = tau_[static_cast<std::size_t>(k + 1)];
+          add(slot, 2, p->q0[i], p->v0[i] * te, 0.0, 0.0, lo, hi, k + 1, [&](int j) {
+            return sigma[j] * (te - tau_[static_cast<std::size_t>(j)] - 0.5 * sigma[j]);
+          });
+        }
+      }
+    }
+  }
+
+  // Variable of segment k's acceleration in slot s.
+  Index ia(int k, int s) const { return 1 + k * n_ + s; }
+  Index ia_joint(int k, int i) const { return ia(k, slot_of_joint_[static_cast<std::size_t>(i)]); }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = 1 + N_ * n_;
+    m = static_cast<Index>(rows_.size());
+    nnz_jac_g = static_cast<Index>(rows_.size() + coefs_.size());
+    nnz_h_lag = 1 + N_ * n_;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l,
+                       Number* g_u) override {
+    const MotionLimits& L = *problem_->limits;
+    const double shrink = 1.0 - problem_->limit_margin;
+    x_l[0] = problem_->T_min;
+    x_u[0] = problem_->T_max;
+    for (int k = 0; k < N_; ++k) {
+      for (int i = 0; i < n_; ++i) {
+        x_l[ia_joint(k, i)] = -L.acceleration[i] * shrink;
+        x_u[ia_joint(k, i)] = L.acceleration[i] * shrink;
+      }
+    }
+    for (std::size_t r = 0; r < rows_.size(); ++r) g_l[r] = rows_[r].lo, g_u[r] = rows_[r].hi;
+    return true;
+  }
+
+  bool get_starting_point(Index, bool, Number* x, bool, Number*, Number*, Index, bool,
+                          Number*) override {
+    const double T = problem_->T_start;
+    x[0] = T;
+    for (int k = 0; k < N_; ++k) {
+      const double h = problem_->fractions[k] * T;
+      for (int i = 0; i < n_; ++i) {
+        x[ia_joint(k, i)] = (problem_->v_start(i, k + 1) - problem_->v_start(i, k)) / h;
+      }
+    }
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = x[0];
+    return true;
+  }
+
+  bool eval_grad_f(Index n, const Number*, bool, Number* grad) override {
+    std::fill(grad, grad + n, 0.0);
+    grad[0] = 1.0;
+    return true;
+  }
+
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    const double T = x[0];
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      const Row& row = rows_[r];
+      const double s = weighted_sum(row, x);
+      g[r] = row.c0 + row.c1 * T + row.c2 / T + row.c3 / (T * T) + power(T, row.p) * s;
+    }
+    return true;
+  }
+
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* irow, Index* jcol,
+                  Number* values) override {
+    Index e = 0;
+    if (values == nullptr) {
+      for (std::size_t r = 0; r < rows_.size(); ++r) {
+        const Row& row = rows_[r];
+        irow[e] = static_cast<Index>(r), jcol[e] = 0, ++e;
+        for (int j = 0; j < row.count; ++j) irow[e] = static_cast<Index>(r), jcol[e] = ia(j, row.slot), ++e;
+      }
+      return true;
+    }
+    const double T = x[0];
+    for (const Row& row : rows_) {
+      const double s = weighted_sum(row, x);
+      values[e++] = row.c1 - row.c2 / (T * T) - 2.0 * row.c3 / (T * T * T) +
+                    (row.p > 0 ? row.p * power(T, row.p - 1) * s : 0.0);
+      const double scale = power(T, row.p);
+      for (int j = 0; j < row.count; ++j) values[e++] = scale * coefs_[static_cast<std::size_t>(row.first + j)];
+    }
+    return true;
+  }
+
+  // Lower triangle: (T, T), then (a_m, T) for every acceleration; the a-a block is zero.
+  bool eval_h(Index, const Number* x, bool, Number, Index, const Number* lambda, bool, Index,
+              Index* irow, Index* jcol, Number* values) override {
+    if (values == nullptr) {
+      irow[0] = 0, jcol[0] = 0;
+      for (int m = 0; m < N_ * n_; ++m) irow[1 + m] = 1 + m, jcol[1 + m] = 0;
+      return true;
+    }
+    const double T = x[0];
+    std::fill(values, values + 1 + N_ * n_, 0.0);
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      const Row& row = rows_[r];
+      const double l = lambda[r];
+      if (l == 0.0) continue;
+      double d2 = 2.0 * row.c2 / (T * T * T) + 6.0 * row.c3 / (T * T * T * T);
+      if (row.p == 2) d2 += 2.0 * weighted_sum(row, x);
+      values[0] += l * d2;
+      if (row.p == 0) continue;
+      const double cross = l * row.p * power(T, row.p - 1);
+      for (int j = 0; j < row.count; ++j) {
+        values[ia(j, row.slot)] += cross * coefs_[static_cast<std::size_t>(row.first + j)];
+      }
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Index, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    out_->converged = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+    const double T = x[0];
+    Eigen::VectorXd knots(N_ + 1);
+    for (int k = 0; k <= N_; ++k) knots[k] = T * tau_[static_cast<std::size_t>(k)];
+    knots[N_] = T;
+    Eigen::MatrixXd a(n_, N_);
+    for (int k = 0; k < N_; ++k) {
+      for (int i = 0; i < n_; ++i) a(i, k) = x[ia_joint(k, i)];
+    }
+    out_->T = T;
+    out_->trajectory = JointTrajectory(std::move(knots), problem_->q0, problem_->v0, std::move(a));
+    out_->q_final = out_->trajectory.knot_positions().col(N_);
+  }
+
+ private:
+  struct Row {
+    int slot, p, first, count;
+    double c0, c1, c2, c3, lo, hi;
+  };
+
+  static double power(double T, int p) { return p == 0 ? 1.0 : (p == 1 ? T : T * T); }
+
+  double weighted_sum(const Row& row, const Number* x) const {
+    double s = 0.0;
+    for (int j = 0; j < row.count; ++j) s += coefs_[static_cast<std::size_t>(row.first + j)] * x[ia(j, row.slot)];
+    return s;
+  }
+
+  const int n_;
+  const int N_;
+  const std::vector<char> shape_;  // per slot: kPositionRows | kVelocityRows
+  std::vector<int> joint_of_slot_, slot_of_joint_;
+  const TranscriptionProblem* problem_ = nullptr;
+  TranscriptionSolution* out_ = nullptr;
+  std::vector<Row> rows_;
+  std::vector<double> coefs_;
+  std::vector<double> tau_;
+};
+
+// The rows each joint starts with: velocity rows unless it starts and ends at rest and its mean
+// speed is well below its limit; position rows for none (see the header).
+std::vector<char> initial_rows(const TranscriptionProblem& p) {
+  const MotionLimits& L = *p.limits;
+  std::vector<char> rows(static_cast<std::size_t>(L.dof()), 0);
+  for (int i = 0; i < L.dof(); ++i) {
+    const double mean_speed = std::abs(p.qf[i] - p.q0[i]) / p.T_start;
+    if (p.v0[i] != 0.0 || p.vf[i] != 0.0 || mean_speed >= kVelocityRowsMeanSpeed * L.velocity[i]) {
+      rows[static_cast<std::size_t>(i)] |= kVelocityRows;
+    }
+  }
+  return rows;
+}
+
+// Adds the rows of every joint whose trajectory leaves a limit it had no rows for: velocity at the
+// knots (it is linear in between), position at the exact extremes of every segment. True when it
+// added any.
+bool add_rows_for_violations(const MotionLimits& L, const JointTrajectory& t,
+                             std::vector<char>* rows) {
+  bool added = false;
+  for (int i = 0; i < t.dof(); ++i) {
+    char& mask = (*rows)[static_cast<std::size_t>(i)];
+    if (!(mask & kVelocityRows) &&
+        t.knot_velocities().row(i).cwiseAbs().maxCoeff() > L.velocity[i]) {
+      mask |= kVelocityRows;
+      added = true;
+    }
+    if (mask & kPositionRows) continue;
+    for (int k = 0; k < t.segments(); ++k) {
+      const double h = t.knots()[k + 1] - t.knots()[k];
+      const double q = t.knot_positions()(i, k), v = t.knot_velocities()(i, k);
+      const double a = t.accelerations()(i, k);
+      const double q_end = q + v * h + 0.5 * a * h * h;
+      double lo = std::min(q, q_end), hi = std::max(q, q_end);
+      if (a != 0.0 && -v / a > 0.0 && -v / a < h) {
+        const double turn = q - 0.5 * v * v / a;
+        lo = std::min(lo, turn), hi = std::max(hi, turn);
+      }
+      if (lo < L.lower[i] || hi > L.upper[i]) {
+        mask |= kPositionRows;
+        added = true;
+        break;
+      }
+    }
+  }
+  return added;
+}
+
+// Slots for the joints, those with more rows first (stable), and the mask of each slot.
+void shape_of(const std::vector<char>& row_mask, std::vector<int>* joint_of_slot,
+              std::vector<char>* shape) {
+  joint_of_slot->resize(row_mask.size());
+  for (std::size_t i = 0; i < row_mask.size(); ++i) (*joint_of_slot)[i] = static_cast<int>(i);
+  std::stable_sort(joint_of_slot->begin(), joint_of_slot->end(), [&](int a, int b) {
+    return row_mask[static_cast<std::size_t>(a)] > row_mask[static_cast<std::size_t>(b)];
+  });
+  shape->resize(row_mask.size());
+  for (std::size_t s = 0; s < row_mask.size(); ++s) {
+    (*shape)[s] = row_mask[static_cast<std::size_t>((*joint_of_slot)[s])];
+  }
+}
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings);
+
+// Condensed problems of different shapes alternate from solve to solve (which joints need rows
+// depends on the move): one application per recent shape keeps each one's structures for
+// ReOptimizeTNLP instead of rebuilding Ipopt and MUMPS on every change.
+constexpr std::size_t kCondensedShapes = 6;
+
+struct CondensedEntry {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<CondensedNlp> nlp;
+  bool solved = false;       // nlp has been optimised by app (ReOptimizeTNLP allowed)
+  std::uint64_t used = 0;    // for least-recently-used replacement
+};
+
 }  // namespace
 
 struct TranscriptionSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  Ipopt::SmartPtr<TranscriptionNlp> nlp;  // the last problem's, reused when the shape repeats
+  // The last problem's NLP of each formulation, reused when the shape repeats; ReOptimizeTNLP
+  // only accepts the TNLP that the application optimised last.
+  Ipopt::SmartPtr<TranscriptionNlp> nlp;
+  std::vector<CondensedEntry> condensed;
+  std::uint64_t clock = 0;
   Settings settings;
+
+  CondensedEntry& condensed_entry(int dof, int segments, const std::vector<char>& shape) {
+    ++clock;
+    for (CondensedEntry& e : condensed) {
+      if (e.nlp->same_structure(dof, segments, shape)) {
+        e.used = clock;
+        return e;
+      }
+    }
+    if (condensed.size() < kCondensedShapes) {
+      condensed.push_back({make_application(settings), nullptr, false, 0});
+    }
+    CondensedEntry& e = *std::min_element(
+        condensed.begin(), condensed.end(),
+        [](const CondensedEntry& a, const CondensedEntry& b) { return a.used < b.used; });
+    e.nlp = new CondensedNlp(dof, segments, shape);
+    e.solved = false;
+    e.used = clock;
+    return e;
+  }
+
+  static Ipopt::ApplicationReturnStatus run(Ipopt::IpoptApplication& app,
+                                            const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, bool reuse,
+                                            TranscriptionSolution* solution) {
+    Ipopt::ApplicationReturnStatus status;
+    {
+      const std::lock_guard<std::mutex> lock(ipopt_mutex());
+      status = reuse ? app.ReOptimizeTNLP(tnlp) : app.OptimizeTNLP(tnlp);
+    }
+    solution->ipopt_status = static_cast<int>(status);
+    ++solution->solves;
+    const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
+    if (Ipopt::IsValid(stats)) solution->iterations += stats->IterationCount();
+    return status;
+  }
 };
 
-TranscriptionSolver::TranscriptionSolver(const Settings& settings) : impl_(new Impl) {
-  impl_->settings = settings;
-  impl_->app = IpoptApplicationFactory();
-  Ipopt::OptionsList& o = *impl_->app->Options();
+namespace {
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *app->Options();
   o.SetIntegerValue("print_level", 0);
   o.SetStringValue("sb", "yes");
   o.SetNumericValue("tol", settings.tolerance);
@@ -475,26 +840,60 @@ TranscriptionSolver::TranscriptionSolver(const Settings& settings) : impl_(new I
   // MUMPS' default 1000 % workspace over-allocation is page-fault time on every factorisation.
   o.SetIntegerValue("mumps_mem_percent", 5);
   o.SetStringValue("hessian_approximation", settings.exact_hessian ? "exact" : "limited-memory");
-  impl_->app->Initialize();
+  app->Initialize();
+  return app;
+}
+
+}  // namespace
+
+TranscriptionSolver::TranscriptionSolver(const Settings& settings) : impl_(new Impl) {
+  impl_->settings = settings;
+  impl_->app = make_application(settings);
 }
 
 TranscriptionSolver::~TranscriptionSolver() = default;
 
+bool TranscriptionSolver::condensable(const TranscriptionProblem& p) {
+  return p.condense && p.fix_final_q && p.fix_final_v && p.terminal == nullptr &&
+         p.knot == nullptr && p.smoothing_weight == 0.0;
+}
+
 TranscriptionSolution TranscriptionSolver::solve(const TranscriptionProblem& problem) {
   TranscriptionSolution solution;
+  if (condensable(problem)) {
+    solution.condensed = true;
+    // Rows only where a limit can bind (see initial_rows()); a joint whose solution leaves a
+    // limit without rows gets them and the problem solves again, at most twice per joint.
+    std::vector<char> row_mask = initial_rows(problem);
+    std::vector<int> joint_of_slot;
+    std::vector<char> shape;
+    const int dof = problem.limits->dof();
+    const int segments = static_cast<int>(problem.fractions.size());
+    for (;;) {
+      shape_of(row_mask, &joint_of_slot, &shape);
+      CondensedEntry& entry = impl_->condensed_entry(dof, segments, shape);
+      TranscriptionSolution attempt;
+      attempt.condensed = true;
+      attempt.solves = solution.solves;
+      attempt.iterations = solution.iterations;
+      entry.nlp->attach(&problem, &joint_of_slot, &attempt);
+      Impl::run(*entry.app, Ipopt::GetRawPtr(entry.nlp), entry.solved, &attempt);
+      entry.nlp->attach(nullptr, nullptr, nullptr);
+      entry.solved = true;
+      attempt.position_rows_joints = static_cast<int>(std::count_if(
+          row_mask.begin(), row_mask.end(), [](char m) { return (m & kPositionRows) != 0; }));
+      solution = std::move(attempt);
+      if (!solution.converged || solution.trajectory.segments() == 0 ||
+          !add_rows_for_violations(*problem.limits, solution.trajectory, &row_mask)) {
+        return solution;
+      }
+    }
+  }
   const bool reuse = Ipopt::IsValid(impl_->nlp) && impl_->nlp->same_structure(problem);
   if (!reuse) impl_->nlp = new TranscriptionNlp(problem, impl_->settings.exact_hessian);
   impl_->nlp->attach(&problem, &solution);
-  const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(impl_->nlp);
-  Ipopt::ApplicationReturnStatus status;
-  {
-    const std::lock_guard<std::mutex> lock(ipopt_mutex());
-    status = reuse ? impl_->app->ReOptimizeTNLP(tnlp) : impl_->app->OptimizeTNLP(tnlp);
-  }
+  Impl::run(*impl_->app, Ipopt::GetRawPtr(impl_->nlp), reuse, &solution);
   impl_->nlp->attach(nullptr, nullptr);
-  solution.ipopt_status = static_cast<int>(status);
-  const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
-  if (Ipopt::IsValid(stats)) solution.iterations = stats->IterationCount();
   return solution;
 }
 

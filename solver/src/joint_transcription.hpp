@@ -6,6 +6,18 @@
 // integrals of constant acceleration. Limits then hold at every t by construction: |q̇| is linear
 // in a segment, so knot bounds cover it; q is a quadratic whose Bézier control points are q_k,
 // q_k + h_k q̇_k / 2 and q_{k+1}, so bounding the middle one (convex hull) covers the segment.
+//
+// Two formulations of that one scheme:
+// - full state: variables T, h_k, (q_k, q̇_k) and a_k, the dynamics as equality rows. Terminal
+//   and knot rows read q_N, q̇_N and q_k directly, and the KKT matrix stays banded.
+// - condensed (point to point only: fixed q_N and q̇_N, no terminal, knot or smoothing term):
+//   the knot states are eliminated, q̇_k = q̇_0 + T Σ_{j<k} σ_j a_j and
+//   q_k = q_0 + q̇_0 T τ_k + T² Σ_{j<k} σ_j (τ_k − τ_j − σ_j/2) a_j, leaving T and the
+//   accelerations (simple bounds) with 2·dof end rows and the knot velocity rows. MUMPS' cost per
+//   factorisation is mostly per front and per call, not per nonzero: this system has about a
+//   third of the rows and a handful of fronts, which is what makes a warm-started solve cheap.
+//   Position rows (the Bézier hull) are added per joint only when a solve without them leaves
+//   that joint's limits (checked exactly on every segment); then it solves again.
 
 #include <memory>
 
@@ -57,6 +69,8 @@ struct TranscriptionProblem {
   double T_min = 1e-3;
   double T_max = 1e3;
   double smoothing_weight = 0.0;  ///< w in the objective T + w ∫ |q̈|² dt
+  /// Use the condensed formulation when the problem allows it (see above) [true].
+  bool condense = true;
   /// Warm start: duration and the state at each knot (dof x N+1).
   double T_start = 1.0;
   Eigen::MatrixXd q_start, v_start;
@@ -69,6 +83,9 @@ struct TranscriptionSolution {
   double T = 0.0;
   JointTrajectory trajectory;  ///< rebuilt from q0, v0 and the accelerations: continuous
   JointVector q_final;         ///< the solver's final knot (before rebuilding)
+  bool condensed = false;      ///< solved in the condensed formulation
+  int solves = 0;              ///< Ipopt runs (condensed: 1 + re-solves with position rows)
+  int position_rows_joints = 0;  ///< condensed: joints that needed position rows
 };
 
 /// Owns one configured IpoptApplication (print_level 0) and solves problems with it. Not
@@ -89,6 +106,9 @@ class TranscriptionSolver {
   TranscriptionSolver& operator=(const TranscriptionSolver&) = delete;
 
   TranscriptionSolution solve(const TranscriptionProblem& problem);
+
+  /// Whether solve() would use the condensed formulation for this problem.
+  static bool condensable(const TranscriptionProblem& problem);
 
  private:
   struct Impl;

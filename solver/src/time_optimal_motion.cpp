@@ -72,6 +72,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   problem.qf = input.qf;
   problem.vf = vf;
   problem.T_max = options_.max_duration_s;
+  problem.condense = options_.formulation == Formulation::kCondensed;
   internal::warm_start(profile, &problem);
 
   const auto start = std::chrono::steady_clock::now();
@@ -79,6 +80,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   output->solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   output->iterations = solution.iterations;
+  output->solves = solution.solves;
   output->duration_s = solution.T;
   output->trajectory = std::move(solution.trajectory);
   output->limits = check_limits(limits_, output->trajectory);

@@ -24,6 +24,17 @@ enum class MeshPolicy {
   kUniform,
 };
 
+/// Which variables the transcription gives Ipopt (the scheme, its mesh and limits are the same).
+enum class Formulation {
+  /// T and the segment accelerations only; the knot states are eliminated (they are polynomial in
+  /// T and linear in the accelerations), position rows only for joints that need them. About a
+  /// third of the KKT rows of kFullState, and several times faster per solve.
+  kCondensed,
+  /// T, the segment durations, the knot states and the accelerations, the dynamics as equality
+  /// rows: the formulation interception and preparation use (their rows read the knot states).
+  kFullState,
+};
+
 /// Settings of TimeOptimalMotion; defaults in brackets.
 struct TimeOptimalOptions {
   /// Segments of the transcription [16], each with one constant acceleration per joint. With
@@ -31,6 +42,8 @@ struct TimeOptimalOptions {
   int segments = 16;
   /// Knot placement [kProfileAligned].
   MeshPolicy mesh = MeshPolicy::kProfileAligned;
+  /// Variables given to Ipopt [kCondensed].
+  Formulation formulation = Formulation::kCondensed;
   /// Ipopt's tol (overall optimality) [1e-6].
   double tolerance = 1e-6;
   /// Ipopt's constr_viol_tol [1e-9]: bounds the dynamics residual and so the final-state error.
@@ -52,7 +65,9 @@ struct MotionOutput {
   double duration_s = 0.0;    ///< T from Ipopt, s
   double analytic_s = 0.0;    ///< T* of the synchronized profile (to rest), the warm start
   double solve_ms = 0.0;      ///< wall time of the Ipopt solve, ms
-  int iterations = 0;         ///< Ipopt iterations
+  int iterations = 0;         ///< Ipopt iterations, summed over its solves
+  int solves = 0;             ///< Ipopt solves (kCondensed: one more per joint that needed
+                              ///< position rows)
   JointTrajectory trajectory; ///< sample() gives (q, q̇, q̈) at any t
   LimitCheck limits;          ///< dense check of the returned trajectory
 };
