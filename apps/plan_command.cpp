@@ -132,6 +132,14 @@ int plan(const PlanArgs& args) {
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(args.timeout_s));
   const transport::PlanResult result = client.plan(query, timeout);
+  if (result.call == transport::CallStatus::kTimeout) {
+    std::fprintf(stderr,
+                 "dockplan plan: the plan service took the request but did not answer within %.1f s "
+                 "on %s. A direction outside the study is analysed on demand, which can take longer "
+                 "(the service logs how long); ask again, or with a longer --timeout.\n",
+                 args.timeout_s, args.dds.describe().c_str());
+    return 2;
+  }
   if (result.call != transport::CallStatus::kOk) {
     std::fprintf(stderr,
                  "dockplan plan: no plan service answered within %.1f s on %s (%s). Is `dockplan "

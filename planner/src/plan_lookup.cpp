@@ -113,6 +113,10 @@ std::pair<int, double> PlanLookup::nearest_direction(const Eigen::Vector3d& d) c
   return {best, best_angle};
 }
 
+std::pair<int, double> PlanLookup::nearest(double heading_rad, double pitch_rad) const {
+  return nearest_direction(travel_direction(heading_rad, pitch_rad));
+}
+
 PlanAnswer PlanLookup::answer(const PlanQuery& query) const {
   PlanAnswer answer;
   answer.v_th_mps = analysis_.study.v_th_mps;

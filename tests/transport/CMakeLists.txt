@@ -5,7 +5,7 @@ dockplan_test(plan_lookup_test
   LABELS planner)
 
 dockplan_test(plan_service_test
-  SOURCES plan_service_test.cpp plan_conversions_test.cpp
+  SOURCES plan_service_test.cpp plan_conversions_test.cpp on_demand_service_test.cpp
   DEPENDS dockplan::transport
   LABELS dds)
 

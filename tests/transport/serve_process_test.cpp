@@ -303,6 +303,70 @@ TEST_F(ServeProcessTest, PlanCommandPrintsTheReply) {
   EXPECT_NE(bad.find("pitch_rad"), std::string::npos) << bad;
 }
 
+// `dockplan plan` for a direction between the study's two (15 deg from each, beyond the 5 deg
+// lookup bound, within serve's default 20 deg on-demand bound) is solved on demand, and says so;
+// one 25 deg beyond the study is refused, naming the angles and the bound.
+TEST_F(ServeProcessTest, PlanCommandSaysSolvedOnDemandOrOutsideTheBound) {
+  auto service = serve();
+  const std::string domain_flag = " --domain " + std::to_string(domain);
+  const auto [text, code] = run("plan --heading 195 --pitch 0 --timeout 60" + domain_flag);
+  EXPECT_NE(code, 3) << text;  // ok, or no guaranteed region: either way a plan was made
+  EXPECT_NE(text.find("heading 195.00 deg, pitch 0.00 deg (0.00 deg from the request, solved on demand)"),
+            std::string::npos)
+      << text;
+  const auto [json_text, json_code] = run("plan --heading 195.5 --pitch 0 --json --timeout 30" + domain_flag);
+  const auto json = nlohmann::json::parse(json_text.substr(json_text.find('{')));
+  EXPECT_EQ(json["solved_on_demand"], true) << json_text;
+  EXPECT_DOUBLE_EQ(json["heading_deg"].get<double>(), 195.0);  // the cached 195 deg, looked up
+  const auto [far, far_code] = run("plan --heading 235 --pitch 0 --timeout 30" + domain_flag);
+  EXPECT_EQ(far_code, 3) << far;
+  EXPECT_NE(far.find("outside study: heading 235.000 deg, pitch 0.000 deg is 25.000 deg from the nearest"),
+            std::string::npos)
+      << far;
+  EXPECT_NE(far.find("beyond the on-demand bound of 20.000 deg"), std::string::npos) << far;
+  const auto [analysed, analysed_code] = run("plan --heading 181 --timeout 30" + domain_flag);
+  EXPECT_EQ(analysed_code, 0) << analysed;
+  EXPECT_NE(analysed.find("from the request, analysed)"), std::string::npos) << analysed;
+}
+
+// The docking status writer's liveliness (AUTOMATIC, 2 s lease): an observer sees the service
+// become alive, gets its status as a late joiner, and sees its liveliness lost (the lease ran
+// out, not an orderly unmatch) after the service process is SIGKILLed.
+TEST_F(ServeProcessTest, DockingStatusLivelinessIsLostWhenTheServiceIsKilled) {
+  transport::Participant participant(options(), "observer");
+  auto service = serve();
+  ASSERT_TRUE(transport::PlanClient(participant).wait_for_service(30s));
+  // The observer joins after the service published IDLE: transient local brings it.
+  transport::Reader<msg::DockingStatusPubSubType> status(participant, transport::topics::kDockingStatus,
+                                                         transport::qos::kStatus);
+  using Counts = transport::WriterLiveliness::Counts;
+  ASSERT_TRUE(status.liveliness().wait_until([](const Counts& c) { return c.alive == 1; },
+                                             std::chrono::steady_clock::now() + 30s));
+  msg::DockingStatus sample;
+  eprosima::fastdds::dds::SampleInfo info;
+  bool got = false;
+  for (int k = 0; k < 1000 && !got; ++k) {
+    got = status.take(sample, info);
+    if (!got) std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(got) << "the late joiner got no docking status";
+  EXPECT_EQ(sample.phase(), msg::DockingStatus_Constants::IDLE);
+  EXPECT_EQ(status.liveliness().counts().lost, 0u);
+
+  service->note_segments();
+  const auto killed = std::chrono::steady_clock::now();
+  ASSERT_NE(service->stop(SIGKILL, 10s), -1);
+  service->remove_segments();
+  ASSERT_TRUE(status.liveliness().wait_until([](const Counts& c) { return c.alive == 0; }, killed + 30s));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  const Counts after = status.liveliness().counts();
+  EXPECT_EQ(after.lost, 1u) << "liveliness should be lost by its 2 s lease, not by the participant's "
+                               "3 s lease unmatching the writer";
+  EXPECT_EQ(after.became_alive, 1u);
+  std::printf("liveliness lost %.2f s after SIGKILL (lease 2 s)\n", seconds);
+  RecordProperty("liveliness_lost_after_s", std::to_string(seconds));
+}
+
 TEST_F(ServeProcessTest, PlanCommandWithoutServiceFailsClearly) {
   const auto [output, code] = run("plan --heading 180 --timeout 0.5 --domain " + std::to_string(domain));
   EXPECT_EQ(code, 2) << output;

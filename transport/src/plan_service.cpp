@@ -43,16 +43,59 @@ PlanServer::PlanServer(Participant& participant, const planner::PlanLookup& look
     : lookup_(lookup),
       status_(participant, topics::kDockingStatus, qos::kStatus),
       server_(participant,
-              [this](const msg::PlanRequest& request, msg::PlanReply& reply) {
-                Answer(lookup_, request, &reply);
-              },
+              ServiceServer<PlanService>::DeferringHandler(
+                  [this](const msg::PlanRequest& request, msg::PlanReply& reply, const ReplyTo& to) {
+                    return handle(request, reply, to);
+                  }),
               options) {
   if (!publish_status(msg::DockingStatus_Constants::IDLE, "serving plans")) {
     throw TransportError("docking status: the first sample was not written");
   }
 }
 
-PlanServer::~PlanServer() { publish_status(msg::DockingStatus_Constants::SHUTDOWN, "service stopping"); }
+PlanServer::PlanServer(Participant& participant, std::unique_ptr<planner::OnDemandPlanner> planner,
+                       const ServiceServerOptions& options)
+    : on_demand_(std::move(planner)),
+      lookup_(on_demand_ ? on_demand_->study_lookup()
+                         : throw TransportError("PlanServer: the on-demand planner is null")),
+      status_(participant, topics::kDockingStatus, qos::kStatus),
+      server_(participant,
+              ServiceServer<PlanService>::DeferringHandler(
+                  [this](const msg::PlanRequest& request, msg::PlanReply& reply, const ReplyTo& to) {
+                    return handle(request, reply, to);
+                  }),
+              options) {
+  if (!publish_status(msg::DockingStatus_Constants::IDLE, "serving plans")) {
+    throw TransportError("docking status: the first sample was not written");
+  }
+}
+
+bool PlanServer::handle(const msg::PlanRequest& request, msg::PlanReply& reply, const ReplyTo& to) {
+  if (!on_demand_) {
+    Answer(lookup_, request, &reply);
+    return true;
+  }
+  planner::PlanQuery query;
+  const std::string error = ToPlanQuery(request, &query);
+  if (!error.empty()) {
+    Answer(lookup_, request, &reply);  // the same BAD_REQUEST reply
+    return true;
+  }
+  std::optional<planner::PlanAnswer> now = on_demand_->answer(query, [this, to](planner::PlanAnswer answer) {
+    msg::PlanReply later;
+    ToPlanReply(answer, &later);
+    server_.reply(to, later);
+  });
+  if (!now) return false;
+  ToPlanReply(*now, &reply);
+  return true;
+}
+
+// The planner stops first (its callbacks write replies through server_), then server_ goes.
+PlanServer::~PlanServer() {
+  if (on_demand_) on_demand_->stop();
+  publish_status(msg::DockingStatus_Constants::SHUTDOWN, "service stopping");
+}
 
 bool PlanServer::publish_status(std::uint8_t phase, const std::string& reason) {
   msg::DockingStatus status;

@@ -4,6 +4,8 @@
 // direction_<heading>_<pitch>.svg (guaranteed region and optimal paths, the paper's Fig. 5).
 
 #include <filesystem>
+#include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,24 @@ nlohmann::json study_to_json(const Study& study);
 /// in_region} or null when Q is empty), manipulability_spearman (null when undefined). Numbers
 /// in shortest round-trip form, so equal analyses give byte-identical files.
 void write_analysis_json(const Analysis& analysis, std::ostream& out);
+
+/// Thrown for an analysis.json that cannot be used; what() names the origin, the field and what
+/// is wrong, e.g. "run/analysis.json: directions[1].metric_mps: has 24 values, expected 25".
+class AnalysisFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads what write_analysis_json wrote: every field of Analysis, so writing the result again
+/// gives the same bytes. null numbers (the writer's NaN/±inf) read as NaN, except
+/// pose_clearance_m (+inf: not checked). Checks the format tag, every field's presence and type,
+/// every per-path array's size against the grid, pose rows against the joint count, nominal
+/// pose indices and region labels against their ranges, and that the study's directions are
+/// the directions' (the study lists them in rad, each direction in degrees as given). Fields
+/// not named in the format are ignored. Throws AnalysisFileError naming origin and field.
+Analysis read_analysis_json(std::istream& in, const std::string& origin);
+/// The same from a file; origin is the path.
+Analysis read_analysis_file(const std::filesystem::path& path);
 
 /// The table a person reads: per direction feasible and guaranteed paths, both optimal paths and
 /// their guaranteed offsets, the manipulability correlation.

@@ -100,6 +100,11 @@ class PlanLookup {
   static std::string validate(const PlanQuery& query);
 
   const Analysis& analysis() const { return analysis_; }
+  const PlanLookupOptions& options() const { return options_; }
+
+  /// The analysed direction nearest (heading, pitch), rad: its index in analysis().directions
+  /// (-1 when there is none) and the angle to it, rad.
+  std::pair<int, double> nearest(double heading_rad, double pitch_rad) const;
 
  private:
   /// Index of the analysed direction nearest d, and the angle to it.

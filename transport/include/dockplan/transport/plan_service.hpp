@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "dockplan/msg/DockingStatus.h"
@@ -12,6 +13,7 @@
 #include "dockplan/msg/PlanReplyPubSubTypes.h"
 #include "dockplan/msg/PlanRequest.h"
 #include "dockplan/msg/PlanRequestPubSubTypes.h"
+#include "dockplan/planner/on_demand_planner.hpp"
 #include "dockplan/planner/plan_lookup.hpp"
 #include "dockplan/transport/service.hpp"
 
@@ -26,12 +28,21 @@ struct PlanService {
   static void set_internal_error(msg::PlanReply& reply, const std::string& message);
 };
 
-/// Answers plan requests from lookup (which must outlive the server) and publishes
-/// rt/dockplan/docking_status: IDLE when it starts serving, SHUTDOWN when destroyed.
+/// Answers plan requests and publishes rt/dockplan/docking_status: IDLE when it starts serving,
+/// SHUTDOWN when destroyed. The status writer has AUTOMATIC liveliness with a 2 s lease
+/// (qos::kStatus): a reader of the status sees the service alive while its process runs and
+/// not alive within 2 s of the process dying or losing the network.
 /// A malformed request gets a BAD_REQUEST reply naming the field; the server keeps serving.
 class PlanServer {
  public:
+  /// Answers from lookup alone (which must outlive the server): directions outside the study
+  /// get OUTSIDE_STUDY.
   PlanServer(Participant& participant, const planner::PlanLookup& lookup,
+             const ServiceServerOptions& options = {});
+  /// Answers from planner, which solves directions outside the study on demand on its own
+  /// thread: the request waits (its reply is deferred), the service goes on answering others.
+  /// The server owns the planner and stops it (cancelling a solve) before it stops serving.
+  PlanServer(Participant& participant, std::unique_ptr<planner::OnDemandPlanner> planner,
              const ServiceServerOptions& options = {});
   ~PlanServer();
 
@@ -39,13 +50,19 @@ class PlanServer {
   bool publish_status(std::uint8_t phase, const std::string& reason);
 
   const ServiceServer<PlanService>& service() const { return server_; }
+  /// The on-demand planner, or null when answering from a lookup alone.
+  const planner::OnDemandPlanner* on_demand() const { return on_demand_.get(); }
 
-  /// The reply a request gets, without DDS: what the handler does. Exposed for tests and for
-  /// the benchmark's bare round trip.
+  /// The reply a request gets, without DDS, from a lookup: what the handler does without an
+  /// on-demand planner. Exposed for tests and for the benchmark's bare round trip.
   static void Answer(const planner::PlanLookup& lookup, const msg::PlanRequest& request,
                      msg::PlanReply* reply);
 
  private:
+  using ReplyTo = ServiceServer<PlanService>::ReplyTo;
+  bool handle(const msg::PlanRequest& request, msg::PlanReply& reply, const ReplyTo& to);
+
+  std::unique_ptr<planner::OnDemandPlanner> on_demand_;  // destroyed last: server_ calls it
   const planner::PlanLookup& lookup_;
   Writer<msg::DockingStatusPubSubType> status_;
   ServiceServer<PlanService> server_;

@@ -21,6 +21,8 @@
 #include <mutex>
 #include <random>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "dockplan/transport/topic.hpp"
@@ -37,7 +39,10 @@ struct ServiceServerOptions {
   double reply_match_wait_s = 10.0;
 };
 
-/// Answers requests with a handler that runs on the Fast DDS listener thread, one at a time.
+/// Answers requests with a handler that runs on the Fast DDS listener thread, one at a time. A
+/// handler that would take long (an on-demand solve) defers: it keeps the request's ReplyTo and
+/// returns, so the listener thread goes on serving other requests, and the reply is sent later,
+/// from any thread, with reply().
 template <class Service>
 class ServiceServer {
  public:
@@ -47,7 +52,27 @@ class ServiceServer {
   /// sets every field it answers). An exception becomes Service::set_internal_error.
   using Handler = std::function<void(const Request& request, Reply& reply)>;
 
+  /// Where the reply to one request goes: its id and its requester. Cheap to copy.
+  struct ReplyTo {
+    std::decay_t<decltype(std::declval<const Request&>().id())> id;
+    Guid requester_reader;  ///< the requester's reply reader, unknown for other vendors' clients
+    eprosima::fastrtps::rtps::WriteParams params;
+  };
+  /// Either fills reply and returns true (sent at once), or keeps `to` and returns false, and
+  /// then calls reply(to, …) exactly once, later, from any thread. An exception becomes
+  /// Service::set_internal_error, sent at once.
+  using DeferringHandler = std::function<bool(const Request& request, Reply& reply, const ReplyTo& to)>;
+
   ServiceServer(Participant& participant, Handler handler, const ServiceServerOptions& options = {})
+      : ServiceServer(participant,
+                      DeferringHandler([handler = std::move(handler)](const Request& request, Reply& reply,
+                                                                      const ReplyTo&) {
+                        handler(request, reply);
+                        return true;
+                      }),
+                      options) {}
+
+  ServiceServer(Participant& participant, DeferringHandler handler, const ServiceServerOptions& options = {})
       : options_(options),
         handler_(std::move(handler)),
         replies_(participant, Service::kReplyTopic, qos::kService,
@@ -57,8 +82,16 @@ class ServiceServer {
                     answer(request, info);
                   }) {}
 
-  /// Requests answered so far.
+  /// Sends a deferred reply (its id is set from `to`). Thread-safe; the server must still exist.
+  void reply(const ReplyTo& to, Reply& reply) {
+    reply.id(to.id);
+    send(to, reply);
+  }
+
+  /// Requests answered so far (deferred ones when their reply is sent).
   std::uint64_t served() const { return served_.load(); }
+  /// Requests whose handler deferred the reply.
+  std::uint64_t deferred() const { return deferred_.load(); }
   /// Replies dropped because the requester's reply reader did not match in time.
   std::uint64_t unmatched_replies() const { return unmatched_.load(); }
   /// Replies Fast DDS refused to write.
@@ -69,32 +102,45 @@ class ServiceServer {
   void answer(const Request& request, const eprosima::fastdds::dds::SampleInfo& info) {
     using namespace eprosima::fastrtps::rtps;
     // ROS 2 (and our) clients put their reply reader's GUID here; other clients leave it unknown.
-    const Guid requester_reader = info.related_sample_identity.writer_guid();
-    const Guid reply_reader = requester_reader != GUID_t::unknown()
-                                  ? requester_reader
+    ReplyTo to;
+    to.id = request.id();
+    to.requester_reader = info.related_sample_identity.writer_guid();
+    const Guid reply_reader = to.requester_reader != GUID_t::unknown()
+                                  ? to.requester_reader
                                   : info.sample_identity.writer_guid();
+    to.params.related_sample_identity(
+        SampleIdentity().writer_guid(reply_reader).sequence_number(info.sample_identity.sequence_number()));
     reply_ = Reply();
+    bool now = true;
     try {
-      handler_(request, reply_);
+      now = handler_(request, reply_, to);
     } catch (const std::exception& e) {
       reply_ = Reply();
       Service::set_internal_error(reply_, e.what());
+      now = true;
+    }
+    if (!now) {
+      ++deferred_;
+      return;
     }
     reply_.id(request.id());
-    WriteParams params;
-    params.related_sample_identity(
-        SampleIdentity().writer_guid(reply_reader).sequence_number(info.sample_identity.sequence_number()));
+    send(to, reply_);
+  }
+
+  void send(const ReplyTo& to, const Reply& reply) {
+    using namespace eprosima::fastrtps::rtps;
     ++served_;  // before the write: a client that has its reply sees it counted
     {
       std::lock_guard lock(held_mutex_);
       drop_expired();
       // Without a known reader GUID (another vendor's client) there is nothing to wait for.
-      if (requester_reader != GUID_t::unknown() && !replies_.matched().contains(requester_reader)) {
-        held_.push_back({requester_reader, reply_, params, std::chrono::steady_clock::now() + wait()});
+      if (to.requester_reader != GUID_t::unknown() && !replies_.matched().contains(to.requester_reader)) {
+        held_.push_back({to.requester_reader, reply, to.params, std::chrono::steady_clock::now() + wait()});
         return;
       }
     }
-    if (!replies_.write(reply_, params)) ++failed_writes_;
+    WriteParams params = to.params;
+    if (!replies_.write(reply, params)) ++failed_writes_;
   }
 
   std::chrono::steady_clock::duration wait() const {
@@ -138,11 +184,12 @@ class ServiceServer {
   };
 
   ServiceServerOptions options_;
-  Handler handler_;
-  Reply reply_;
+  DeferringHandler handler_;
+  Reply reply_;  // the listener thread's; deferred replies bring their own
   std::mutex held_mutex_;
   std::vector<Held> held_;  // replies waiting for their requester's reader to match
   std::atomic<std::uint64_t> served_{0};
+  std::atomic<std::uint64_t> deferred_{0};
   std::atomic<std::uint64_t> unmatched_{0};
   std::atomic<std::uint64_t> failed_writes_{0};
   Writer<typename Service::ReplyType> replies_;    // before requests_: answer() uses it

@@ -5,12 +5,14 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -50,6 +52,30 @@ class MatchedPeers {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::vector<Guid> peers_;
+};
+
+/// The liveliness of the writers a reader is matched with (topics with a liveliness lease,
+/// qos::kStatus), fed by the reader's listener; waitable. A writer whose process dies stops
+/// asserting liveliness and is reported lost when its lease expires (before its participant's
+/// lease removes it); a writer deleted in an orderly way is just no longer alive (not lost).
+class WriterLiveliness {
+ public:
+  struct Counts {
+    int alive = 0;               ///< matched writers alive now
+    int not_alive = 0;           ///< matched writers whose lease expired, still matched
+    std::uint64_t became_alive = 0;  ///< times a writer became alive (first seen or back)
+    std::uint64_t lost = 0;          ///< times a writer's lease expired
+  };
+  void update(const eprosima::fastdds::dds::LivelinessChangedStatus& status);
+  Counts counts() const;
+  /// True once predicate(counts) holds, false when the deadline passed first.
+  bool wait_until(const std::function<bool(const Counts&)>& predicate,
+                  std::chrono::steady_clock::time_point deadline) const;
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  Counts counts_;
 };
 
 /// A DataWriter of one topic and type. PubSubType is a fastddsgen-generated TopicDataType.
@@ -118,6 +144,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     const std::string name(topic_name);
     auto* topic = participant.topic(name, new PubSubType());
     auto mask = eprosima::fastdds::dds::StatusMask::subscription_matched();
+    mask << eprosima::fastdds::dds::StatusMask::liveliness_changed();
     if (on_sample_) mask << eprosima::fastdds::dds::StatusMask::data_available();
     reader_ = participant.subscriber()->create_datareader(topic, ReaderQos(topic_qos), this, mask);
     if (reader_ == nullptr) throw TransportError("reader of '" + name + "': creation failed");
@@ -135,10 +162,16 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   }
 
   const MatchedPeers& matched() const { return matched_; }
+  /// The matched writers' liveliness (meaningful on topics with a liveliness lease).
+  const WriterLiveliness& liveliness() const { return liveliness_; }
   const Guid& guid() const { return reader_->guid(); }
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 
  private:
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+    liveliness_.update(status);
+  }
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     std::lock_guard lock(callback_mutex_);
     while (reader->take_next_sample(&sample_, &info_) == ReturnCode_t::RETCODE_OK) {
@@ -153,6 +186,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Participant& participant_;
   Callback on_sample_;
   MatchedPeers matched_;
+  WriterLiveliness liveliness_;
   std::mutex callback_mutex_;
   Sample sample_;  // reused: deserialising into it keeps its strings' and vectors' capacity
   eprosima::fastdds::dds::SampleInfo info_;

@@ -47,8 +47,13 @@ inline constexpr TopicQos kState{.reliable = false, .transient_local = false, .d
 /// joiner (a restarted service must not answer old requests).
 inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .depth = 10,
                                    .deadline_s = 0.0, .liveliness_lease_s = 0.0};
-/// rt/dockplan/docking_status: a late joiner gets the current status; liveliness shows the
-/// planner is alive.
+/// rt/dockplan/docking_status: a late joiner gets the current status. Liveliness AUTOMATIC with
+/// a 2 s lease (Fast DDS asserts it every lease/3): a reader sees the planner not alive within
+/// 2 s of its process dying or being cut off, before the 3 s participant lease unmatches it.
+/// Automatic rather than manual-by-participant: requests are answered on Fast DDS's listener
+/// thread and long work (on-demand solves) runs on a thread of its own, so the service has no
+/// loop of its own whose stall liveliness should show; a reply that stalls shows as the
+/// client's per-request timeout.
 inline constexpr TopicQos kStatus{.reliable = true, .transient_local = true, .depth = 1,
                                   .deadline_s = 0.0, .liveliness_lease_s = 2.0};
 }  // namespace qos
