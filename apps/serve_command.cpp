@@ -100,6 +100,12 @@ sigset_t block_stop_signals() {
   return signals;
 }
 
+std::string on_demand_description(double bound_deg) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "up to %g deg from the study", bound_deg);
+  return buffer;
+}
+
 int serve(const ServeArgs& args) {
   const transport::ParticipantOptions dds = args.dds.options();  // flags checked before any work
   if (!(args.max_direction_error_deg >= 0.0 && args.max_direction_error_deg <= 180.0)) {
@@ -161,7 +167,7 @@ int serve(const ServeArgs& args) {
                args.dds.describe().c_str(), args.fixed_reply ? " (fixed reply)" : "",
                args.fixed_reply || args.on_demand_bound_deg <= 0.0
                    ? "off"
-                   : ("up to " + std::to_string(args.on_demand_bound_deg) + " deg from the study").c_str());
+                   : on_demand_description(args.on_demand_bound_deg).c_str());
   int signal_number = 0;
   sigwait(&signals, &signal_number);
   const std::uint64_t served = server ? server->service().served() : fixed->served();
