@@ -202,6 +202,28 @@ TEST_F(PlanServiceTest, LateJoinerGetsTheDockingStatus) {
   EXPECT_EQ(sample.model_sha256(), analysis.model_sha256);
 }
 
+// The docking status writer's liveliness seen by an observer: alive while the server exists;
+// when the server is destroyed in an orderly way its writer is no longer alive, but its lease
+// did not run out (lost stays 0; a killed process is ServeProcessTest's).
+TEST_F(PlanServiceTest, DockingStatusLivelinessFollowsTheServer) {
+  auto observer_participant = participant("observer");
+  transport::Reader<msg::DockingStatusPubSubType> status(
+      *observer_participant, transport::topics::kDockingStatus, transport::qos::kStatus);
+  using Counts = transport::WriterLiveliness::Counts;
+  auto server_participant = participant("server");
+  auto server = std::make_unique<transport::PlanServer>(*server_participant, lookup);
+  ASSERT_TRUE(status.liveliness().wait_until([](const Counts& c) { return c.alive == 1; },
+                                             std::chrono::steady_clock::now() + 10s));
+  server.reset();
+  server_participant.reset();
+  ASSERT_TRUE(status.liveliness().wait_until([](const Counts& c) { return c.alive == 0; },
+                                             std::chrono::steady_clock::now() + 10s));
+  const Counts after = status.liveliness().counts();
+  EXPECT_EQ(after.lost, 0u);
+  EXPECT_EQ(after.not_alive, 0);
+  EXPECT_EQ(after.became_alive, 1u);
+}
+
 // The service goes away and comes back (new participant) while a client keeps asking: requests
 // during the gap fail with a status, never with a wrong reply, and asking resumes afterwards.
 TEST_F(PlanServiceTest, ServiceRestartWhileClientKeepsAsking) {
