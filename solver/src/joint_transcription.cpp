@@ -755,7 +755,8 @@ void shape_of(const std::vector<char>& row_mask, std::vector<int>* joint_of_slot
   }
 }
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings);
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings,
+                                                          bool condensed);
 
 // Condensed problems of different shapes alternate from solve to solve (which joints need rows
 // depends on the move): one application per recent shape keeps each one's structures for
@@ -789,7 +790,7 @@ struct TranscriptionSolver::Impl {
       }
     }
     if (condensed.size() < kCondensedShapes) {
-      condensed.push_back({make_application(settings), nullptr, false, 0});
+      condensed.push_back({make_application(settings, true), nullptr, false, 0});
     }
     CondensedEntry& e = *std::min_element(
         condensed.begin(), condensed.end(),
@@ -818,7 +819,8 @@ struct TranscriptionSolver::Impl {
 
 namespace {
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings) {
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings,
+                                                          bool condensed) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   Ipopt::OptionsList& o = *app->Options();
   o.SetIntegerValue("print_level", 0);
@@ -840,6 +842,17 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSol
   // MUMPS' default 1000 % workspace over-allocation is page-fault time on every factorisation.
   o.SetIntegerValue("mumps_mem_percent", 5);
   o.SetStringValue("hessian_approximation", settings.exact_hessian ? "exact" : "limited-memory");
+  if (condensed) {
+    // Each MUMPS call costs a fixed ~0.05 ms beyond its arithmetic here (MUMPS 5.5 sizes its whole
+    // save/restore structure on every call), so calls are what a solve spends: start the equality
+    // multipliers at zero instead of a least-squares solve of their own. The condensed system is
+    // small and well scaled (rad, s): AMD ordering and no MUMPS scaling save the analysis and the
+    // per-factorisation scaling pass (about 15 % of the instructions of a solve, measured with
+    // callgrind; iterations and T unchanged over the benchmark's cases).
+    o.SetNumericValue("constr_mult_init_max", 0.0);
+    o.SetIntegerValue("mumps_pivot_order", 0);
+    o.SetIntegerValue("mumps_scaling", 0);
+  }
   app->Initialize();
   return app;
 }
@@ -848,7 +861,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSol
 
 TranscriptionSolver::TranscriptionSolver(const Settings& settings) : impl_(new Impl) {
   impl_->settings = settings;
-  impl_->app = make_application(settings);
+  impl_->app = make_application(settings, false);
 }
 
 TranscriptionSolver::~TranscriptionSolver() = default;
