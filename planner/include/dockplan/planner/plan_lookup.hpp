@@ -34,6 +34,7 @@ enum class PlanStatus {
   kOk,
   kBadRequest,          ///< a query field is NaN/Inf or out of range (message names it)
   kOutsideStudy,        ///< no analysed direction within PlanLookupOptions::max_direction_error_rad
+                        ///< (OnDemandPlanner: and beyond its bound, or its solver busy)
   kNoGuaranteedRegion,  ///< the direction is analysed but Q is empty: no optimal path, no pose
   kInternalError,
 };
@@ -65,7 +66,9 @@ struct PlanAnswer {
   double heading_rad = 0.0;  ///< the analysed direction used
   double pitch_rad = 0.0;
   double direction_error_rad = 0.0;  ///< angle between the queried and the analysed direction
-  bool solved_on_demand = false;     ///< computed for this query rather than looked up
+  /// The direction used was analysed on demand (for this query, or for an earlier one and kept
+  /// in the on-demand cache), not by the study. PlanLookup alone never sets it.
+  bool solved_on_demand = false;
   std::optional<OptimalPath> mec;
   std::optional<OptimalPath> inscribed;
   std::optional<NominalDockingPose> nominal;
