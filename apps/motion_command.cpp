@@ -31,6 +31,7 @@ struct MotionArgs {
   bool radians = false;
   int segments = solver::TimeOptimalOptions{}.segments;
   std::string mesh = "aligned";
+  std::string formulation = "condensed";
   double sample_period_s = 0.01;
   bool json = false;
   std::string csv;
@@ -116,6 +117,8 @@ int run(const MotionArgs& args) {
   options.segments = args.segments;
   options.mesh = args.mesh == "uniform" ? solver::MeshPolicy::kUniform
                                         : solver::MeshPolicy::kProfileAligned;
+  options.formulation = args.formulation == "full-state" ? solver::Formulation::kFullState
+                                                         : solver::Formulation::kCondensed;
   solver::TimeOptimalMotion motion(limits, options);
   solver::MotionOutput output;
   const solver::MotionResult result = motion.solve(input, &output);
@@ -134,6 +137,8 @@ int run(const MotionArgs& args) {
                           {"gap", (output.duration_s - profile.duration()) / profile.duration()},
                           {"solve_ms", output.solve_ms},
                           {"iterations", output.iterations},
+                          {"solves", output.solves},
+                          {"formulation", args.formulation},
                           {"segments", output.trajectory.segments()},
                           {"limiting_joint", chain.joint(profile.limiting_joint()).name},
                           {"limits_ok", limits_ok},
@@ -173,6 +178,10 @@ Command add_motion_command(CLI::App& app) {
   sub->add_option("--segments", args->segments, "Transcription segments")->capture_default_str();
   sub->add_option("--mesh", args->mesh, "Knots: aligned (to the analytic profile) or uniform")
       ->check(CLI::IsMember({"aligned", "uniform"}))
+      ->capture_default_str();
+  sub->add_option("--formulation", args->formulation,
+                  "Transcription variables: condensed (T and accelerations) or full-state")
+      ->check(CLI::IsMember({"condensed", "full-state"}))
       ->capture_default_str();
   sub->add_option("--period", args->sample_period_s, "CSV sample period, s")->capture_default_str();
   sub->add_flag("--json", args->json,

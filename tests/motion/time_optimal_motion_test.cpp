@@ -13,6 +13,7 @@ namespace {
 
 using testing::motion_limits;
 using testing::random_q;
+using testing::uniform_limits;
 
 // Independent of check_limits(): resample at many evenly spaced times and compare each value
 // with its limit directly.
@@ -128,6 +129,45 @@ TEST(TimeOptimalMotion, OneJointDominates) {
   EXPECT_NEAR(out.analytic_s, 3.4, 1e-12);
   EXPECT_NEAR(out.duration_s, 3.4, 3.4 * 1e-5);
   expect_reaches(out.trajectory, in.qf, JointVector::Zero(5));
+}
+
+TEST(TimeOptimalMotion, CondensedAndFullStateFormulationsAgree) {
+  const MotionLimits& L = motion_limits();
+  TimeOptimalOptions full_state;
+  full_state.formulation = Formulation::kFullState;
+  TimeOptimalMotion condensed(L), reference(L, full_state);
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int c = 0; c < 20; ++c) {
+    MotionInput in{random_q(rng, 0.7), JointVector::Zero(L.dof()), random_q(rng, 0.7), {}};
+    // Every other case from a moving start: the optimum is then not the analytic profile.
+    for (int i = 0; c % 2 == 1 && i < L.dof(); ++i) in.v0[i] = 0.6 * unit(rng) * L.velocity[i];
+    MotionOutput a, b;
+    ASSERT_EQ(condensed.solve(in, &a), MotionResult::kOk) << "case " << c << ": " << a.message;
+    ASSERT_EQ(reference.solve(in, &b), MotionResult::kOk) << "case " << c << ": " << b.message;
+    EXPECT_NEAR(a.duration_s, b.duration_s, 1e-5 * b.duration_s) << "case " << c;
+    EXPECT_GE(a.solves, 1);
+    expect_within_limits_densely(L, a.trajectory);
+    expect_reaches(a.trajectory, in.qf, JointVector::Zero(L.dof()));
+  }
+}
+
+TEST(TimeOptimalMotion, CondensedAddsPositionRowsWhenAJointWouldLeaveItsRange) {
+  // Joint a starts 0.25 rad below its upper limit moving up at 0.9 rad/s: braking at amax stops
+  // it 0.0475 rad short of the limit. Joint b's long move sets T, so a has time to spare, and
+  // without position rows Ipopt has no reason to brake that hard.
+  const MotionLimits L = uniform_limits(2, 1.0, 2.0);
+  TimeOptimalMotion motion(L);
+  const MotionInput in{JointVector{{9.75, 0.0}}, JointVector{{0.9, 0.0}}, JointVector{{9.0, 8.0}},
+                       {}};
+  MotionOutput out;
+  ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << out.message;
+  EXPECT_EQ(out.solves, 2);
+  EXPECT_TRUE(out.limits.ok) << out.limits.violation;
+  EXPECT_GE(out.limits.position_margin, 0.0);
+  expect_within_limits_densely(L, out.trajectory);
+  expect_reaches(out.trajectory, in.qf, JointVector::Zero(2));
+  EXPECT_GE(out.duration_s, out.analytic_s * (1.0 - 1e-7));
 }
 
 }  // namespace
