@@ -112,6 +112,13 @@ int serve(const ServeArgs& args) {
     throw std::invalid_argument("--max-direction-error-deg = " +
                                 std::to_string(args.max_direction_error_deg) + ": must be in [0, 180]");
   }
+  if (!(args.on_demand_bound_deg >= 0.0 && args.on_demand_bound_deg <= 180.0)) {
+    throw std::invalid_argument("--on-demand-bound-deg = " + std::to_string(args.on_demand_bound_deg) +
+                                ": must be in [0, 180] (0: off)");
+  }
+  if (args.on_demand_cache < 1) {
+    throw std::invalid_argument("--on-demand-cache = " + std::to_string(args.on_demand_cache) + ": must be >= 1");
+  }
   const auto chain = solver::KinematicChain::FromUrdfFile(args.model, {});
   const planner::Analysis analysis =
       args.analysis.empty() ? compute_analysis(args, chain) : planner::read_analysis_file(args.analysis);
@@ -120,13 +127,6 @@ int serve(const ServeArgs& args) {
     throw std::runtime_error("the analysis is for model " + analysis.model_name + " sha256 " +
                              analysis.model_sha256 + ", but --model " + args.model + " has sha256 " +
                              model_sha);
-  }
-  if (!(args.on_demand_bound_deg >= 0.0 && args.on_demand_bound_deg <= 180.0)) {
-    throw std::invalid_argument("--on-demand-bound-deg = " + std::to_string(args.on_demand_bound_deg) +
-                                ": must be in [0, 180] (0: off)");
-  }
-  if (args.on_demand_cache < 1) {
-    throw std::invalid_argument("--on-demand-cache = " + std::to_string(args.on_demand_cache) + ": must be >= 1");
   }
   planner::PlanLookupOptions lookup_options;
   lookup_options.max_direction_error_rad = args.max_direction_error_deg * std::numbers::pi / 180.0;
