@@ -33,6 +33,7 @@ struct BenchArgs {
   int segments = solver::TimeOptimalOptions{}.segments;
   std::string mesh = "aligned";
   std::string formulation = "condensed";
+  std::string arrival = "rest";
   unsigned seed = 5;
   bool json = false;
 };
@@ -125,7 +126,8 @@ struct Interception {
   int no_interception = 0;
   double position_error_max_m = 0.0;
   double orientation_error_max_rad = 0.0;
-  double late_max_s = 0.0;  // T − the constructed docking time (> 0 would mean a missed earlier one)
+  double late_max_s = 0.0;
+  double velocity_error_max_mps = 0.0;  // --arrival match: |v_TCP(T) − v_vehicle|  // T − the constructed docking time (> 0 would mean a missed earlier one)
   std::vector<double> ms;
 };
 
@@ -155,7 +157,11 @@ solver::InterceptionInput drifting_vehicle(const solver::KinematicChain& chain,
 
 Interception bench_interception(const BenchArgs& args, const solver::KinematicChain& chain,
                                 const solver::MotionLimits& limits) {
-  solver::InterceptionPlanner planner(chain);
+  solver::InterceptionOptions options;
+  options.arrival = args.arrival == "match"  ? solver::ArrivalVelocity::kMatchVehicle
+                    : args.arrival == "free" ? solver::ArrivalVelocity::kFree
+                                             : solver::ArrivalVelocity::kRest;
+  solver::InterceptionPlanner planner(chain, options);
   std::mt19937_64 rng(args.seed + 1);
   Interception out;
   for (int c = 0; c < args.interception_cases; ++c) {
@@ -175,6 +181,7 @@ Interception bench_interception(const BenchArgs& args, const solver::KinematicCh
     out.orientation_error_max_rad =
         std::max(out.orientation_error_max_rad, result.orientation_error_rad);
     out.late_max_s = std::max(out.late_max_s, result.T_s - t_dock);
+    out.velocity_error_max_mps = std::max(out.velocity_error_max_mps, result.velocity_error_mps);
   }
   return out;
 }
@@ -219,6 +226,8 @@ int run(const BenchArgs& args) {
       {"analytic_p99_ns", percentile(p2p.analytic, 99)},
       {"interception",
        {{"cases", args.interception_cases},
+        {"arrival", args.arrival},
+        {"velocity_error_max_mps", icp.velocity_error_max_mps},
         {"successes", icp.successes},
         {"no_interception", icp.no_interception},
         {"position_error_max_m", icp.position_error_max_m},
@@ -245,11 +254,11 @@ int run(const BenchArgs& args) {
               percentile(p2p.ipopt_cpu_ms, 50), percentile(p2p.ipopt_cpu_ms, 99));
   std::printf("  analytic solve: median %.1f ns  p99 %.1f ns\n", percentile(p2p.analytic, 50),
               percentile(p2p.analytic, 99));
-  std::printf("interception, %d drifting-vehicle cases: %d within 1 mm / 1 mrad (%d without "
-              "interception); max error %.3e m, %.3e rad; median %.1f ms, p99 %.1f ms\n",
-              args.interception_cases, icp.successes, icp.no_interception,
-              icp.position_error_max_m, icp.orientation_error_max_rad, percentile(icp.ms, 50),
-              percentile(icp.ms, 99));
+  std::printf("interception, %d drifting-vehicle cases (arrival %s): %d within 1 mm / 1 mrad (%d "
+              "without interception); max error %.3e m, %.3e rad, %.3e m/s; median %.1f ms, p99 "
+              "%.1f ms\n", args.interception_cases, args.arrival.c_str(), icp.successes,
+              icp.no_interception, icp.position_error_max_m, icp.orientation_error_max_rad,
+              icp.velocity_error_max_mps, percentile(icp.ms, 50), percentile(icp.ms, 99));
   return 0;
 }
 
@@ -272,6 +281,10 @@ Command add_motion_bench_command(CLI::App& app) {
   sub->add_option("--formulation", args->formulation,
                   "Transcription variables: condensed (T and accelerations) or full-state")
       ->check(CLI::IsMember({"condensed", "full-state"}))
+      ->capture_default_str();
+  sub->add_option("--arrival", args->arrival,
+                  "Interception arrival: rest, free, or match (TCP moves with the vehicle)")
+      ->check(CLI::IsMember({"rest", "free", "match"}))
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   sub->add_flag("--json", args->json,

@@ -37,22 +37,45 @@ internal::DockingTarget target_of(const VehicleMotion& vehicle) {
   return {vehicle.p0_m, vehicle.v_mps / speed, vehicle.R_DG, OrientationMode::kFull};
 }
 
-// Equality rows on the final knot: the docking residual at (q_N, s = |v|·T).
+// d/dq of J_v(q) q̇ (3 x n, column-major), exact from the geometric Jacobian's columns: with ω_k
+// the angular column of joint k (zero for a prismatic joint), ∂J_v,i/∂q_k = ω_k × J_v,i for
+// k <= i (joint k turns everything after it) and ω_i × J_v,k for k > i (joint k moves the tip).
+void linear_velocity_derivative(const Jacobian& J, const double* v, int n, double* out) {
+  for (int k = 0; k < n; ++k) {
+    Eigen::Vector3d column = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d d = k <= i ? Eigen::Vector3d(J.col(k).tail<3>().cross(J.col(i).head<3>()))
+                                       : Eigen::Vector3d(J.col(i).tail<3>().cross(J.col(k).head<3>()));
+      column += v[i] * d;
+    }
+    for (int r = 0; r < 3; ++r) out[r * n + k] = column[r];
+  }
+}
+
+// Equality rows on the final knot: the docking residual at (q_N, s = |v|·T), and with velocity
+// matching also J_v(q_N) q̇_N − v_vehicle.
 class DockingTerminal final : public internal::TerminalConstraint {
  public:
-  DockingTerminal(const KinematicChain& chain, const VehicleMotion& vehicle)
-      : chain_(chain), target_(target_of(vehicle)), speed_(vehicle.v_mps.norm()) {}
+  DockingTerminal(const KinematicChain& chain, const VehicleMotion& vehicle, bool match_velocity)
+      : chain_(chain), target_(target_of(vehicle)), speed_(vehicle.v_mps.norm()),
+        v_vehicle_(vehicle.v_mps), match_velocity_(match_velocity) {}
 
-  int rows() const override { return internal::kDockingResiduals; }
+  int rows() const override { return internal::kDockingResiduals + (match_velocity_ ? 3 : 0); }
   void bounds(double* lower, double* upper) const override {
     std::fill(lower, lower + rows(), 0.0);
     std::fill(upper, upper + rows(), 0.0);
   }
-  void evaluate(const double* q, const double*, double T, double* g) const override {
+  void evaluate(const double* q, const double* v, double T, double* g) const override {
     const JointVector x = point(q, T);
     internal::docking_residual(chain_, target_, x.data(), g, nullptr);
+    if (!match_velocity_) return;
+    Jacobian J;
+    chain_.jacobian(q, &J);
+    const int n = chain_.dof();
+    const Eigen::Vector3d tcp = J.topRows<3>() * Eigen::Map<const Eigen::VectorXd>(v, n);
+    for (int r = 0; r < 3; ++r) g[internal::kDockingResiduals + r] = tcp[r] - v_vehicle_[r];
   }
-  void jacobian(const double* q, const double*, double T, double* dq, double* dv,
+  void jacobian(const double* q, const double* v, double T, double* dq, double* dv,
                 double* dT) const override {
     const int n = chain_.dof();
     const JointVector x = point(q, T);
@@ -65,6 +88,15 @@ class DockingTerminal final : public internal::TerminalConstraint {
         dv[row * n + i] = 0.0;
       }
       dT[row] = speed_ * J(row, n);
+    }
+    if (!match_velocity_) return;
+    Jacobian G;
+    chain_.jacobian(q, &G);
+    constexpr int r0 = internal::kDockingResiduals;
+    linear_velocity_derivative(G, v, n, dq + r0 * n);
+    for (int row = 0; row < 3; ++row) {
+      for (int i = 0; i < n; ++i) dv[(r0 + row) * n + i] = G(row, i);
+      dT[r0 + row] = 0.0;
     }
   }
 
@@ -80,6 +112,8 @@ class DockingTerminal final : public internal::TerminalConstraint {
   const KinematicChain& chain_;
   internal::DockingTarget target_;
   double speed_;
+  Eigen::Vector3d v_vehicle_;
+  bool match_velocity_;
 };
 
 double rotation_angle(const Eigen::Matrix3d& R_DG, const Eigen::Matrix3d& R) {
@@ -200,7 +234,8 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
   const JointVector v0 = input.v0.size() == 0 ? JointVector(JointVector::Zero(n)) : input.v0;
   const std::vector<Candidate> candidates = find_candidates(chain_, *poses_, input);
   out->candidates = static_cast<int>(candidates.size());
-  const DockingTerminal terminal(chain_, input.vehicle);
+  const bool match_velocity = options_.arrival == ArrivalVelocity::kMatchVehicle;
+  const DockingTerminal terminal(chain_, input.vehicle, match_velocity);
   double fastest_shortfall = std::numeric_limits<double>::infinity();
   int unsolved = 0;  // candidates the arm could reach in time but Ipopt did not verify
   for (const Candidate& c : candidates) {
@@ -232,15 +267,21 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
     if (!solution.converged) continue;
     // Judge the trajectory that will be executed (rebuilt from the accelerations), not the knots.
     const JointTrajectory& trajectory = solution.trajectory;
-    JointVector q_end(n);
-    trajectory.sample(trajectory.duration(), q_end.data(), nullptr, nullptr);
+    JointVector q_end(n), v_end(n);
+    trajectory.sample(trajectory.duration(), q_end.data(), v_end.data(), nullptr);
     const TipPose<double> tcp = chain_.tip_pose(q_end.data());
+    Jacobian J;
+    chain_.jacobian(q_end.data(), &J);
+    const Eigen::Vector3d v_tcp = J.topRows<3>() * v_end;
+    const double velocity_error =
+        match_velocity ? (v_tcp - input.vehicle.v_mps).norm() : v_tcp.norm();
     const Eigen::Vector3d p_dock = input.vehicle.p0_m + input.vehicle.v_mps * solution.T;
     const double position_error = (tcp.p_RT - p_dock).norm();
     const double angle_error = rotation_angle(input.vehicle.R_DG, tcp.R_RT);
     const LimitCheck check = check_limits(limits_, trajectory);
     if (position_error > options_.position_tolerance_m ||
-        angle_error > options_.orientation_tolerance_rad || !check.ok) {
+        angle_error > options_.orientation_tolerance_rad || !check.ok ||
+        (match_velocity && velocity_error > options_.velocity_tolerance_mps)) {
       continue;
     }
     --unsolved;
@@ -251,12 +292,13 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
     out->p_dock_m = p_dock;
     out->position_error_m = position_error;
     out->orientation_error_rad = angle_error;
+    out->velocity_error_mps = velocity_error;
     out->limits = check;
     out->solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return MotionResult::kOk;
   }
   out->solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  char text[256];
+  char text[400];
   if (candidates.empty()) {
     std::snprintf(text, sizeof text,
                   "no interception within the horizon of %g s: the vehicle's path has no docking "
@@ -269,8 +311,11 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
   } else {
     std::snprintf(text, sizeof text,
                   "no interception within the horizon of %g s: Ipopt found no verified trajectory "
-                  "to %d of the %d docking pose(s) on the path that the arm could reach in time",
-                  input.horizon_s, unsolved, out->candidates);
+                  "to %d of the %d docking pose(s) on the path that the arm could reach in time%s",
+                  input.horizon_s, unsolved, out->candidates,
+                  match_velocity ? " with the TCP moving at the vehicle's velocity (near a "
+                                   "singular pose that needs joint speeds beyond the limits)"
+                                 : "");
     return fail(out, MotionResult::kSolverFailed, text);
   }
   return fail(out, MotionResult::kNoInterception, text);

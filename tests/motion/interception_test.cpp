@@ -74,6 +74,50 @@ TEST(Interception, CatchesDriftingVehiclesOnTheGraspFrame) {
   }
 }
 
+// Joint speeds (as fractions of the limits) of the velocity-limit-weighted least-norm q̇ with
+// J_v(q) q̇ = v: at most 1 means some q̇ within the limits moves the TCP with the vehicle.
+double least_norm_speed_ratio(const JointVector& q, const Eigen::Vector3d& v) {
+  Jacobian J;
+  motion_chain().jacobian(q.data(), &J);
+  const Eigen::MatrixXd A = J.topRows<3>() * motion_limits().velocity.asDiagonal();
+  const Eigen::VectorXd y = A.transpose() * (A * A.transpose()).ldlt().solve(v);
+  return y.cwiseAbs().maxCoeff();
+}
+
+TEST(Interception, MatchesTheVehiclesVelocityWhenAsked) {
+  InterceptionOptions options;
+  options.arrival = ArrivalVelocity::kMatchVehicle;
+  InterceptionPlanner planner(motion_chain(), options), at_rest(motion_chain());
+  std::mt19937_64 rng(33);
+  int matched = 0;
+  for (int c = 0; c < 12; ++c) {
+    double t_dock = 0.0;
+    const InterceptionInput in = drifting_case(rng, &t_dock);
+    // Near a singularity no joint velocity within the limits moves the TCP with the vehicle
+    // (Ipopt then reports local infeasibility): only ask where one exists.
+    InterceptionOutput rest;
+    ASSERT_EQ(at_rest.plan(in, &rest), MotionResult::kOk) << rest.message;
+    if (least_norm_speed_ratio(rest.q_dock, in.vehicle.v_mps) > 0.9) continue;
+    InterceptionOutput out;
+    ASSERT_EQ(planner.plan(in, &out), MotionResult::kOk) << "case " << c << ": " << out.message;
+    ++matched;
+    EXPECT_LT(out.position_error_m, 1e-6);
+    EXPECT_LT(out.orientation_error_rad, 1e-6);
+    EXPECT_LT(out.velocity_error_mps, 1e-6);
+    EXPECT_TRUE(out.limits.ok) << out.limits.violation;
+    // Independently of the Jacobian: the TCP's motion over the last millisecond, by FK.
+    constexpr double kDt = 1e-3;
+    JointVector q_end(5), q_before(5);
+    out.trajectory.sample(out.T_s, q_end.data(), nullptr, nullptr);
+    out.trajectory.sample(out.T_s - kDt, q_before.data(), nullptr, nullptr);
+    const Eigen::Vector3d v_fk = (motion_chain().tip_pose(q_end.data()).p_RT -
+                                  motion_chain().tip_pose(q_before.data()).p_RT) / kDt;
+    // Backward difference: O(kDt · |TCP acceleration|) from the true velocity.
+    EXPECT_LT((v_fk - in.vehicle.v_mps).norm(), 5e-3) << "case " << c;
+  }
+  EXPECT_GE(matched, 6);
+}
+
 TEST(Interception, SaysSoWhenThePathHasNoDockingPose) {
   InterceptionPlanner planner(motion_chain());
   InterceptionInput in;

@@ -31,6 +31,11 @@ struct VehicleMotion {
 enum class ArrivalVelocity {
   kRest,  ///< q̇(T) = 0: the gripper waits, still, where the grasp point arrives
   kFree,  ///< q̇(T) free within the limits: the TCP passes the grasp point at T
+  /// q̇(T) within the limits and the TCP's linear velocity J_v(q(T)) q̇(T) equal to the vehicle's:
+  /// the gripper closes while moving with the grasp point. Its angular velocity stays free: the
+  /// docking pose of a 5-joint arm is isolated, so it cannot also hold the grasp frame's attitude
+  /// while following the path.
+  kMatchVehicle,
 };
 
 /// Settings of InterceptionPlanner; defaults in brackets.
@@ -46,6 +51,8 @@ struct InterceptionOptions {
   /// Largest accepted final TCP error against the grasp frame at p(T) [1e-6 m, 1e-6 rad].
   double position_tolerance_m = 1e-6;
   double orientation_tolerance_rad = 1e-6;
+  /// kMatchVehicle: largest accepted |J_v(q(T)) q̇(T) − v_vehicle| [1e-6 m/s].
+  double velocity_tolerance_mps = 1e-6;
   double tolerance = 1e-7;      ///< Ipopt's tol [1e-7]
   int max_iterations = 500;     ///< Ipopt's max_iter [500] (limited-memory Hessian)
   double limit_margin = 1e-6;   ///< relative shrink of the limits given to Ipopt [1e-6]
@@ -69,6 +76,7 @@ struct InterceptionOutput {
   Eigen::Vector3d p_dock_m = Eigen::Vector3d::Zero();  ///< p(T), DS frame
   double position_error_m = 0.0;    ///< |p_TCP(q(T)) − p(T)|
   double orientation_error_rad = 0.0;  ///< angle of R_DGᵀ R_TCP(q(T))
+  double velocity_error_mps = 0.0;  ///< |v_TCP(T) − v_vehicle| (kMatchVehicle; else |v_TCP(T)|)
   int candidates = 0;               ///< docking poses found on the path within the horizon
   double solve_ms = 0.0;            ///< wall time of plan(), ms
   LimitCheck limits;
