@@ -313,8 +313,9 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
                   "no interception within the horizon of %g s: Ipopt found no verified trajectory "
                   "to %d of the %d docking pose(s) on the path that the arm could reach in time%s",
                   input.horizon_s, unsolved, out->candidates,
-                  match_velocity ? " with the TCP moving at the vehicle's velocity (near a "
-                                   "singular pose that needs joint speeds beyond the limits)"
+                  match_velocity ? " with the TCP moving at the vehicle's velocity (which can "
+                                   "need joint speeds beyond the limits, e.g. near a singular "
+                                   "pose)"
                                  : "");
     return fail(out, MotionResult::kSolverFailed, text);
   }
