@@ -1,6 +1,7 @@
 // On-demand solving: a queue of directions, one solver thread, an LRU cache of solved ones.
 
 #include "dockplan/planner/on_demand_planner.hpp"
+#include "dockplan/solver/approach_geometry.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -21,14 +22,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Eigen::Vector3d travel_direction(double heading_rad, double pitch_rad) {
-  return {std::cos(pitch_rad) * std::cos(heading_rad), std::cos(pitch_rad) * std::sin(heading_rad),
-          std::sin(pitch_rad)};
-}
 
-double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
-}
 
 // Thrown from the analysis's progress callback to end a solve at shutdown; not a
 // std::exception, so nothing on the way mistakes it for a failure.
@@ -138,7 +132,7 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
   if (answer.status != PlanStatus::kOutsideStudy || analysis_.directions.empty()) return answer;
   const auto [nearest, study_angle] = study_.nearest(query.heading_rad, query.pitch_rad);
   const StudyDirection& near = analysis_.directions[static_cast<std::size_t>(nearest)].direction;
-  const Eigen::Vector3d d = travel_direction(query.heading_rad, query.pitch_rad);
+  const Eigen::Vector3d d = solver::travel_direction(query.heading_rad, query.pitch_rad);
   const double max_error = study_.options().max_direction_error_rad;
   const std::string asked = format("heading %.3f deg, pitch %.3f deg is %.3f deg from the nearest analysed "
                                    "direction (heading %g deg, pitch %g deg)",
@@ -150,7 +144,7 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
   auto best = s.cache.end();
   double best_angle = max_error;
   for (auto it = s.cache.begin(); it != s.cache.end(); ++it) {
-    const double angle = angle_between((*it)->d, d);
+    const double angle = solver::angle_between((*it)->d, d);
     if (angle <= best_angle) best_angle = angle, best = it;
   }
   if (best != s.cache.end()) {
@@ -185,7 +179,7 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
     return busy("too many queries wait for solves");
   }
   for (State::Pending& pending : s.pending) {
-    if (angle_between(pending.d, d) <= max_error) {
+    if (solver::angle_between(pending.d, d) <= max_error) {
       pending.waiters.push_back({query, std::move(done)});
       ++s.waiting;
       ++s.counters.joined;
@@ -196,7 +190,7 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
     return busy("the solver has no room for another direction");
   }
   const StudyDirection direction = solved_direction(query.heading_rad, query.pitch_rad);
-  State::Pending pending{direction, travel_direction(direction.heading_deg * kDeg, direction.pitch_deg * kDeg), {}};
+  State::Pending pending{direction, solver::travel_direction(direction.heading_deg * kDeg, direction.pitch_deg * kDeg), {}};
   pending.waiters.push_back({query, std::move(done)});
   s.pending.push_back(std::move(pending));
   ++s.waiting;
@@ -235,7 +229,7 @@ void OnDemandPlanner::run() {
       solved->analysis.model_name = analysis_.model_name;
       solved->analysis.model_sha256 = analysis_.model_sha256;
       solved->analysis.limits_sha256 = analysis_.limits_sha256;
-      solved->d = travel_direction(direction.heading_deg * kDeg, direction.pitch_deg * kDeg);
+      solved->d = solver::travel_direction(direction.heading_deg * kDeg, direction.pitch_deg * kDeg);
       solved->lookup.emplace(solved->analysis, chain_, study_.options());
     } catch (const Cancelled&) {
       return;  // stop() drops the waiters

@@ -1,6 +1,7 @@
 // Plan lookup: nearest analysed direction, its optimal paths, nominal pose, metric at an offset.
 
 #include "dockplan/planner/plan_lookup.hpp"
+#include "dockplan/solver/approach_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,10 +15,6 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-Eigen::Vector3d travel_direction(double heading_rad, double pitch_rad) {
-  return {std::cos(pitch_rad) * std::cos(heading_rad), std::cos(pitch_rad) * std::sin(heading_rad),
-          std::sin(pitch_rad)};
-}
 
 std::string describe(const char* field, double value, const char* rule) {
   char buffer[160];
@@ -82,7 +79,7 @@ PlanLookup::PlanLookup(const Analysis& analysis, const solver::KinematicChain& c
                                          "must be in [0, pi]"));
   }
   for (const DirectionAnalysis& direction : analysis.directions) {
-    directions_d_.push_back(travel_direction(direction.direction.heading_deg * kDegToRad,
+    directions_d_.push_back(solver::travel_direction(direction.direction.heading_deg * kDegToRad,
                                              direction.direction.pitch_deg * kDegToRad));
   }
 }
@@ -107,14 +104,14 @@ std::pair<int, double> PlanLookup::nearest_direction(const Eigen::Vector3d& d) c
   int best = -1;
   double best_angle = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < directions_d_.size(); ++k) {
-    const double angle = std::acos(std::clamp(directions_d_[k].dot(d), -1.0, 1.0));
+    const double angle = solver::angle_between(directions_d_[k], d);
     if (angle < best_angle) best_angle = angle, best = static_cast<int>(k);
   }
   return {best, best_angle};
 }
 
 std::pair<int, double> PlanLookup::nearest(double heading_rad, double pitch_rad) const {
-  return nearest_direction(travel_direction(heading_rad, pitch_rad));
+  return nearest_direction(solver::travel_direction(heading_rad, pitch_rad));
 }
 
 PlanAnswer PlanLookup::answer(const PlanQuery& query) const {
@@ -129,7 +126,7 @@ PlanAnswer PlanLookup::answer(const PlanQuery& query) const {
     answer.status = PlanStatus::kBadRequest;
     return answer;
   }
-  const auto [index, angle] = nearest_direction(travel_direction(query.heading_rad, query.pitch_rad));
+  const auto [index, angle] = nearest_direction(solver::travel_direction(query.heading_rad, query.pitch_rad));
   if (index < 0 || angle > options_.max_direction_error_rad) {
     answer.status = PlanStatus::kOutsideStudy;
     answer.message = index < 0 ? "the analysis has no directions"

@@ -24,6 +24,15 @@ constexpr double kMinCosPitch = 1e-6;
 
 }  // namespace
 
+Eigen::Vector3d travel_direction(double heading_rad, double pitch_rad) {
+  const double cp = std::cos(pitch_rad);
+  return {cp * std::cos(heading_rad), cp * std::sin(heading_rad), std::sin(pitch_rad)};
+}
+
+double angle_between(const Eigen::Vector3d& d_a, const Eigen::Vector3d& d_b) {
+  return std::acos(std::clamp(d_a.dot(d_b), -1.0, 1.0));
+}
+
 ApproachDirection::ApproachDirection(double heading_rad, double pitch_rad)
     : heading_(heading_rad), pitch_(pitch_rad) {
   if (!std::isfinite(heading_rad) || std::abs(heading_rad) > 2.0 * std::numbers::pi) {
@@ -32,8 +41,7 @@ ApproachDirection::ApproachDirection(double heading_rad, double pitch_rad)
   if (!std::isfinite(pitch_rad) || std::cos(pitch_rad) < kMinCosPitch) {
     reject("pitch", pitch_rad, "must be finite and strictly within (-π/2, π/2) rad");
   }
-  const double cp = std::cos(pitch_rad);
-  d_ = Eigen::Vector3d(cp * std::cos(heading_rad), cp * std::sin(heading_rad), std::sin(pitch_rad));
+  d_ = travel_direction(heading_rad, pitch_rad);
   h_ = Eigen::Vector3d::UnitZ().cross(d_).normalized();
   w_ = d_.cross(h_);
 }

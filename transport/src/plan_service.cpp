@@ -40,24 +40,19 @@ void PlanServer::Answer(const planner::PlanLookup& lookup, const msg::PlanReques
 
 PlanServer::PlanServer(Participant& participant, const planner::PlanLookup& lookup,
                        const ServiceServerOptions& options)
-    : lookup_(lookup),
-      status_(participant, topics::kDockingStatus, qos::kStatus),
-      server_(participant,
-              ServiceServer<PlanService>::DeferringHandler(
-                  [this](const msg::PlanRequest& request, msg::PlanReply& reply, const ReplyTo& to) {
-                    return handle(request, reply, to);
-                  }),
-              options) {
-  if (!publish_status(msg::DockingStatus_Constants::IDLE, "serving plans")) {
-    throw TransportError("docking status: the first sample was not written");
-  }
-}
+    : PlanServer(participant, nullptr, lookup, options) {}
 
 PlanServer::PlanServer(Participant& participant, std::unique_ptr<planner::OnDemandPlanner> planner,
                        const ServiceServerOptions& options)
+    : PlanServer(participant, std::move(planner),
+                 planner ? planner->study_lookup()
+                         : throw TransportError("PlanServer: the on-demand planner is null"),
+                 options) {}
+
+PlanServer::PlanServer(Participant& participant, std::unique_ptr<planner::OnDemandPlanner>&& planner,
+                       const planner::PlanLookup& lookup, const ServiceServerOptions& options)
     : on_demand_(std::move(planner)),
-      lookup_(on_demand_ ? on_demand_->study_lookup()
-                         : throw TransportError("PlanServer: the on-demand planner is null")),
+      lookup_(lookup),
       status_(participant, topics::kDockingStatus, qos::kStatus),
       server_(participant,
               ServiceServer<PlanService>::DeferringHandler(

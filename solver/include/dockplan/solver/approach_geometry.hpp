@@ -6,6 +6,13 @@
 
 namespace dockplan::solver {
 
+/// d = (cos θ cos ψ, cos θ sin ψ, sin θ) for heading ψ and pitch θ (rad), unchecked: for
+/// comparing directions (nearest analysed direction), where a vertical d is a fine answer.
+Eigen::Vector3d travel_direction(double heading_rad, double pitch_rad);
+
+/// The angle between two unit travel directions, rad in [0, π].
+double angle_between(const Eigen::Vector3d& d_a, const Eigen::Vector3d& d_b);
+
 /// An AUV's direction of travel in the DS frame: heading ψ (rad, about z, ψ = π comes straight at
 /// an arm on the +x side) and pitch θ (rad, θ > 0 ascends). Valid by construction: both finite,
 /// |ψ| <= 2π, |θ| < π/2 (at ±π/2 the projection-plane basis is undefined).

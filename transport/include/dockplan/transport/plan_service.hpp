@@ -60,6 +60,10 @@ class PlanServer {
 
  private:
   using ReplyTo = ServiceServer<PlanService>::ReplyTo;
+  // Both public constructors end here; planner is taken by reference so that it is moved only
+  // after lookup (which may point into it) has been computed.
+  PlanServer(Participant& participant, std::unique_ptr<planner::OnDemandPlanner>&& planner,
+             const planner::PlanLookup& lookup, const ServiceServerOptions& options);
   bool handle(const msg::PlanRequest& request, msg::PlanReply& reply, const ReplyTo& to);
 
   std::unique_ptr<planner::OnDemandPlanner> on_demand_;  // destroyed last: server_ calls it
