@@ -451,13 +451,16 @@ class TranscriptionNlp : public Ipopt::TNLP {
 constexpr char kPositionRows = 1;
 constexpr char kVelocityRows = 2;
 
-// Rest to rest, a joint whose mean speed over the warm start's T is below this fraction of its
-// limit starts without knot velocity rows: the barrier keeps its accelerations away from their
-// bounds, so its peak speed stays near 1.5–2 times the mean (a margin the check below backs).
-constexpr double kVelocityRowsMeanSpeed = 0.5;
+// A joint that starts and ends at rest with a mean speed over the warm start's T below this
+// fraction of its limit starts without knot velocity rows: Ipopt's solution then has no reason
+// to make it faster than about twice its mean speed, and add_rows_for_violations() catches the
+// rest. Measured on motion-bench: at 0.5, 16 segments needed no second solve in 1000 cases but
+// 12 segments needed one in 10 %; at 0.4 neither did (for 3 % more instructions per solve).
+constexpr double kVelocityRowsMeanSpeed = 0.4;
 
-// The condensed formulation (see the header): x = [T, a_{k,i} at 1 + k·n + i]. Every row has the
-// form r = c0 + c1·T + c2/T + c3/T² + T^p Σ_j coef_j a_{j,i} for one joint i and p in {0, 1, 2},
+// The condensed formulation (see the header): x = [T, a_{k,s} at 1 + k·n + s], with joints in
+// slots s ordered by the rows they carry (shape_of()). Every row has the
+// form r = c0 + c1·T + c2/T + c3/T² + T^p Σ_j coef_j a_{j,s} for one slot s and p in {0, 1, 2},
 // so one evaluator serves the end rows (p = 0, divided by T or T² to keep them linear in a), the
 // knot velocities (p = 1) and the knot and Bézier positions (p = 2).
 class CondensedNlp : public Ipopt::TNLP {

@@ -16,8 +16,12 @@
 //   accelerations (simple bounds) with 2·dof end rows and the knot velocity rows. MUMPS' cost per
 //   factorisation is mostly per front and per call, not per nonzero: this system has about a
 //   third of the rows and a handful of fronts, which is what makes a warm-started solve cheap.
-//   Position rows (the Bézier hull) are added per joint only when a solve without them leaves
-//   that joint's limits (checked exactly on every segment); then it solves again.
+//   Rows go only where a limit can bind: knot velocity rows for joints that move, start or end
+//   fast enough to reach their velocity limit, position rows (the Bézier hull) for none. A joint
+//   whose solution leaves a limit it had no rows for (checked exactly: knot velocities, segment
+//   extremes of position) gets them and the problem solves again; the limits never rest on the
+//   guess. Problems are put in a canonical joint order by the rows they carry, so the handful of
+//   shapes that occur each keep an Ipopt application with its structures (ReOptimizeTNLP).
 
 #include <memory>
 
@@ -84,8 +88,8 @@ struct TranscriptionSolution {
   JointTrajectory trajectory;  ///< rebuilt from q0, v0 and the accelerations: continuous
   JointVector q_final;         ///< the solver's final knot (before rebuilding)
   bool condensed = false;      ///< solved in the condensed formulation
-  int solves = 0;              ///< Ipopt runs (condensed: 1 + re-solves with position rows)
-  int position_rows_joints = 0;  ///< condensed: joints that needed position rows
+  int solves = 0;              ///< Ipopt runs (condensed: 1 + re-solves with more rows)
+  int position_rows_joints = 0;  ///< condensed: joints that carried position rows
 };
 
 /// Owns one configured IpoptApplication (print_level 0) and solves problems with it. Not
