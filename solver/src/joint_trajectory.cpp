@@ -20,18 +20,35 @@ struct Extremes {
   double q_min, q_max, v_abs;
 };
 
-// Exact extremes of one joint over one segment: q is quadratic, v linear.
-Extremes segment_extremes(double q, double v, double a, double h) {
-  const double q_end = q + v * h + 0.5 * a * h * h;
-  const double v_end = v + a * h;
-  Extremes e{std::min(q, q_end), std::max(q, q_end), std::max(std::abs(v), std::abs(v_end))};
-  if (a != 0.0) {
-    const double t_turn = -v / a;
-    if (t_turn > 0.0 && t_turn < h) {
-      const double q_turn = q + 0.5 * v * t_turn;
-      e.q_min = std::min(e.q_min, q_turn);
-      e.q_max = std::max(e.q_max, q_turn);
+// Exact extremes of one joint over one segment: q(τ) = q + vτ + aτ²/2 + jτ³/6 on [0, h], so v is
+// at most quadratic (extreme where a + jτ = 0) and q cubic (extremes where v(τ) = 0).
+Extremes segment_extremes(double q, double v, double a, double j, double h) {
+  const auto q_at = [&](double t) { return q + t * (v + t * (0.5 * a + t * j / 6.0)); };
+  const auto v_at = [&](double t) { return v + t * (a + 0.5 * j * t); };
+  const double q_end = q_at(h);
+  Extremes e{std::min(q, q_end), std::max(q, q_end), std::max(std::abs(v), std::abs(v_at(h)))};
+  if (j != 0.0) {
+    const double t_peak = -a / j;
+    if (t_peak > 0.0 && t_peak < h) e.v_abs = std::max(e.v_abs, std::abs(v_at(t_peak)));
+  }
+  // Roots of v(τ) = v + aτ + jτ²/2 inside the segment.
+  double roots[2];
+  int count = 0;
+  if (j == 0.0) {
+    if (a != 0.0) roots[count++] = -v / a;
+  } else {
+    const double disc = a * a - 2.0 * j * v;
+    if (disc >= 0.0) {
+      const double s = std::sqrt(disc);
+      roots[count++] = (-a - s) / j;
+      roots[count++] = (-a + s) / j;
     }
+  }
+  for (int r = 0; r < count; ++r) {
+    if (!(roots[r] > 0.0 && roots[r] < h)) continue;
+    const double q_turn = q_at(roots[r]);
+    e.q_min = std::min(e.q_min, q_turn);
+    e.q_max = std::max(e.q_max, q_turn);
   }
   return e;
 }
@@ -66,11 +83,19 @@ void check_value(LimitCheck* check, const MotionLimits& limits, int i, double t,
 
 JointTrajectory::JointTrajectory(Eigen::VectorXd knots, const JointVector& q0,
                                  const JointVector& v0, Eigen::MatrixXd accelerations)
-    : knots_(std::move(knots)), a_(std::move(accelerations)) {
+    : JointTrajectory(std::move(knots), q0, v0, accelerations,
+                      Eigen::MatrixXd::Zero(accelerations.rows(), accelerations.cols())) {}
+
+JointTrajectory::JointTrajectory(Eigen::VectorXd knots, const JointVector& q0,
+                                 const JointVector& v0, Eigen::MatrixXd accelerations,
+                                 Eigen::MatrixXd jerks)
+    : knots_(std::move(knots)), a_(std::move(accelerations)), j_(std::move(jerks)) {
   const Eigen::Index n = q0.size();
   const Eigen::Index N = a_.cols();
-  if (v0.size() != n || a_.rows() != n || knots_.size() != N + 1) {
-    throw std::invalid_argument("JointTrajectory: sizes of knots, q0, v0 and accelerations differ");
+  if (v0.size() != n || a_.rows() != n || knots_.size() != N + 1 || j_.rows() != n ||
+      j_.cols() != N) {
+    throw std::invalid_argument(
+        "JointTrajectory: sizes of knots, q0, v0, accelerations and jerks differ");
   }
   if (knots_[0] != 0.0) throw std::invalid_argument("JointTrajectory: first knot must be 0");
   q_.resize(n, N + 1);
@@ -80,8 +105,8 @@ JointTrajectory::JointTrajectory(Eigen::VectorXd knots, const JointVector& q0,
   for (Eigen::Index k = 0; k < N; ++k) {
     const double h = knots_[k + 1] - knots_[k];
     if (!(h > 0.0)) throw std::invalid_argument("JointTrajectory: knots must increase");
-    q_.col(k + 1) = q_.col(k) + h * v_.col(k) + 0.5 * h * h * a_.col(k);
-    v_.col(k + 1) = v_.col(k) + h * a_.col(k);
+    q_.col(k + 1) = q_.col(k) + h * v_.col(k) + 0.5 * h * h * a_.col(k) + h * h * h / 6.0 * j_.col(k);
+    v_.col(k + 1) = v_.col(k) + h * a_.col(k) + 0.5 * h * h * j_.col(k);
   }
 }
 
@@ -128,11 +153,19 @@ void JointTrajectory::sample(double t, double* q, double* v, double* a) const {
                                                   segments() - 1);
   const double dt = t - knots_[k];
   for (int i = 0; i < n; ++i) {
-    const double acc = a_(i, k);
-    if (q != nullptr) q[i] = q_(i, k) + v_(i, k) * dt + 0.5 * acc * dt * dt;
-    if (v != nullptr) v[i] = v_(i, k) + acc * dt;
-    if (a != nullptr) a[i] = acc;
+    const double acc = a_(i, k), jerk = j_(i, k);
+    if (q != nullptr) q[i] = q_(i, k) + dt * (v_(i, k) + dt * (0.5 * acc + dt * jerk / 6.0));
+    if (v != nullptr) v[i] = v_(i, k) + dt * (acc + 0.5 * jerk * dt);
+    if (a != nullptr) a[i] = acc + jerk * dt;
   }
+}
+
+void JointTrajectory::extremes(int i, int k, double* q_min, double* q_max, double* v_abs) const {
+  const Extremes e = segment_extremes(q_(i, k), v_(i, k), a_(i, k), j_(i, k),
+                                      knots_[k + 1] - knots_[k]);
+  *q_min = e.q_min;
+  *q_max = e.q_max;
+  *v_abs = e.v_abs;
 }
 
 LimitCheck check_limits(const MotionLimits& limits, const JointTrajectory& trajectory,
@@ -150,11 +183,19 @@ LimitCheck check_limits(const MotionLimits& limits, const JointTrajectory& traje
       for (int i = 0; i < n; ++i) check_value(&check, limits, i, t, q[i], v[i], a[i]);
     }
     for (int i = 0; i < n; ++i) {
-      const double acc = trajectory.accelerations()(i, k);
+      const double acc = trajectory.accelerations()(i, k), jerk = trajectory.jerks()(i, k);
       const Extremes e = segment_extremes(trajectory.knot_positions()(i, k),
-                                          trajectory.knot_velocities()(i, k), acc, h);
-      check_value(&check, limits, i, knots[k], e.q_min, e.v_abs, acc);
-      check_value(&check, limits, i, knots[k], e.q_max, e.v_abs, acc);
+                                          trajectory.knot_velocities()(i, k), acc, jerk, h);
+      // The acceleration is linear in a segment: its extremes are the segment's ends.
+      const double acc_end = acc + jerk * h;
+      const double acc_abs = std::max(std::abs(acc), std::abs(acc_end));
+      check_value(&check, limits, i, knots[k], e.q_min, e.v_abs, acc_abs);
+      check_value(&check, limits, i, knots[k], e.q_max, e.v_abs, acc_abs);
+      if (limits.jerk.size() == static_cast<Eigen::Index>(n)) {
+        const double ratio = std::abs(jerk) / limits.jerk[i];
+        check.jerk_ratio = std::max(check.jerk_ratio, ratio);
+        if (ratio > 1.0 + kRelativeTolerance) note(&check, limits, i, knots[k], "jerk", jerk);
+      }
     }
   }
   return check;

@@ -466,11 +466,14 @@ constexpr double kVelocityRowsMeanSpeed = 0.4;
 class CondensedNlp : public Ipopt::TNLP {
  public:
   // shape: the row mask of each variable slot, joints with more rows first (see shape_of()).
-  CondensedNlp(int dof, int segments, std::vector<char> shape)
-      : n_(dof), N_(segments), shape_(std::move(shape)) {}
+  // jerk: piecewise-linear accelerations, variables at the knots (N + 1 per joint) instead of one
+  // per segment, and jerk rows on every segment.
+  CondensedNlp(int dof, int segments, std::vector<char> shape, bool jerk)
+      : n_(dof), N_(segments), K_(jerk ? segments + 1 : segments), jerk_(jerk),
+        shape_(std::move(shape)) {}
 
-  bool same_structure(int dof, int segments, const std::vector<char>& shape) const {
-    return dof == n_ && segments == N_ && shape == shape_;
+  bool same_structure(int dof, int segments, const std::vector<char>& shape, bool jerk) const {
+    return dof == n_ && segments == N_ && shape == shape_ && jerk == jerk_;
   }
 
   // Rebuilds the rows' coefficients from the problem: the structure depends on n, N and the
@@ -493,10 +496,15 @@ class CondensedNlp : public Ipopt::TNLP {
     const MotionLimits& L = *p->limits;
     const double shrink = 1.0 - p->limit_margin;
     const auto add = [&](int slot, int power, double c0, double c1, double c2, double c3,
-                         double lo, double hi, int count, auto coef) {
-      rows_.push_back({slot, power, static_cast<int>(coefs_.size()), count, c0, c1, c2, c3, lo, hi});
+                         double lo, double hi, int count, auto coef, int start = 0) {
+      rows_.push_back({slot, power, start, static_cast<int>(coefs_.size()), count, c0, c1, c2, c3,
+                       lo, hi});
       for (int j = 0; j < count; ++j) coefs_.push_back(coef(j));
     };
+    if (jerk_) {
+      add_jerk_rows(*p, add);
+      return;
+    }
     for (int slot = 0; slot < n_; ++slot) {
       const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
       // Σ σ_j a_j + (q̇_0 − q̇_f)/T = 0: the end velocity, divided by T.
@@ -542,16 +550,99 @@ class CondensedNlp : public Ipopt::TNLP {
     }
   }
 
-  // Variable of segment k's acceleration in slot s.
+  // The rows with piecewise-linear accelerations α_m at the knots (m = 0..N), per segment j of
+  // fraction σ_j: Δq̇ = h(α_j + α_{j+1})/2 and Δq = h q̇_j + h²(α_j/3 + α_{j+1}/6), so
+  //   q̇_k = q̇_0 + T V_k(α),  V_k = Σ_{j<k} σ_j (α_j + α_{j+1})/2,
+  //   q_k = q_0 + q̇_0 T τ_k + T² Q_k(α),
+  //   Q_k = Σ_{j<k} σ_j² (α_j/3 + α_{j+1}/6) + σ_j (τ_k − τ_{j+1}) (α_j + α_{j+1})/2.
+  // The velocity is quadratic in a segment (Bézier points q̇_k, q̇_k + h α_k/2, q̇_{k+1}) and the
+  // position cubic (q_k, q_k + h q̇_k/3, q_k + 2h q̇_k/3 + h² α_k/6, q_{k+1}): bounding the
+  // control points bounds every t. The jerk (α_{k+1} − α_k)/(σ_k T) is one row per segment.
+  template <typename Add>
+  void add_jerk_rows(const TranscriptionProblem& p, const Add& add) {
+    const Eigen::VectorXd& sigma = p.fractions;
+    const MotionLimits& L = *p.limits;
+    const double shrink = 1.0 - p.limit_margin;
+    const auto t = [&](int k) { return tau_[static_cast<std::size_t>(k)]; };
+    V_.assign(static_cast<std::size_t>(K_), 0.0);
+    Q_.assign(static_cast<std::size_t>(K_), 0.0);
+    // V and Q coefficients at knot k into V_ and Q_ (entries 0..k).
+    const auto at_knot = [&](int k) {
+      std::fill(V_.begin(), V_.end(), 0.0);
+      std::fill(Q_.begin(), Q_.end(), 0.0);
+      for (int j = 0; j < k; ++j) {
+        const double sj = sigma[j], rest = t(k) - t(j + 1);
+        V_[static_cast<std::size_t>(j)] += 0.5 * sj;
+        V_[static_cast<std::size_t>(j + 1)] += 0.5 * sj;
+        Q_[static_cast<std::size_t>(j)] += sj * sj / 3.0 + 0.5 * sj * rest;
+        Q_[static_cast<std::size_t>(j + 1)] += sj * sj / 6.0 + 0.5 * sj * rest;
+      }
+    };
+    const auto from = [](const std::vector<double>& c) {
+      return [&c](int m) { return c[static_cast<std::size_t>(m)]; };
+    };
+    for (int slot = 0; slot < n_; ++slot) {
+      const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
+      at_knot(N_);
+      // End velocity and position, divided by T and T² as in the constant-acceleration rows.
+      add(slot, 0, 0.0, 0.0, p.v0[i] - p.vf[i], 0.0, 0.0, 0.0, K_, from(V_));
+      add(slot, 0, 0.0, 0.0, p.v0[i], p.q0[i] - p.qf[i], 0.0, 0.0, K_, from(Q_));
+      const double jmax = L.jerk[i] * shrink;
+      for (int k = 0; k < N_; ++k) {
+        const double inv = 1.0 / sigma[k];
+        add(slot, -1, 0.0, 0.0, 0.0, 0.0, -jmax, jmax, 2,
+            [inv](int m) { return m == 0 ? -inv : inv; }, k);
+      }
+    }
+    for (int slot = 0; slot < n_; ++slot) {
+      if (!(shape_[static_cast<std::size_t>(slot)] & kVelocityRows)) continue;
+      const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
+      const double vmax = L.velocity[i] * shrink;
+      for (int k = 0; k < N_; ++k) {
+        at_knot(k);
+        if (k > 0) add(slot, 1, p.v0[i], 0.0, 0.0, 0.0, -vmax, vmax, k + 1, from(V_));
+        V_[static_cast<std::size_t>(k)] += 0.5 * sigma[k];  // the middle Bézier point
+        add(slot, 1, p.v0[i], 0.0, 0.0, 0.0, -vmax, vmax, k + 1, from(V_));
+      }
+    }
+    for (int slot = 0; slot < n_; ++slot) {
+      if (!(shape_[static_cast<std::size_t>(slot)] & kPositionRows)) continue;
+      const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
+      const double span = L.upper[i] - L.lower[i];
+      const double inset = std::isfinite(span) ? 0.5 * p.limit_margin * span : 0.0;
+      const double lo = finite_or_inf(L.lower[i] + inset), hi = finite_or_inf(L.upper[i] - inset);
+      for (int k = 0; k < N_; ++k) {
+        at_knot(k);
+        const double sk = sigma[k];
+        for (int third = 1; third <= 2; ++third) {
+          // q_k + (third/3) h q̇_k (+ h² α_k/6 for the second inner point).
+          P_.resize(static_cast<std::size_t>(K_));
+          for (int m = 0; m < K_; ++m) {
+            P_[static_cast<std::size_t>(m)] =
+                Q_[static_cast<std::size_t>(m)] + third / 3.0 * sk * V_[static_cast<std::size_t>(m)];
+          }
+          if (third == 2) P_[static_cast<std::size_t>(k)] += sk * sk / 6.0;
+          add(slot, 2, p.q0[i], p.v0[i] * (t(k) + third / 3.0 * sk), 0.0, 0.0, lo, hi, k + 1,
+              from(P_));
+        }
+        if (k + 1 < N_) {
+          at_knot(k + 1);
+          add(slot, 2, p.q0[i], p.v0[i] * t(k + 1), 0.0, 0.0, lo, hi, k + 2, from(Q_));
+        }
+      }
+    }
+  }
+
+  // Variable of knot (jerk) or segment k's acceleration in slot s.
   Index ia(int k, int s) const { return 1 + k * n_ + s; }
   Index ia_joint(int k, int i) const { return ia(k, slot_of_joint_[static_cast<std::size_t>(i)]); }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
-    n = 1 + N_ * n_;
+    n = 1 + K_ * n_;
     m = static_cast<Index>(rows_.size());
     nnz_jac_g = static_cast<Index>(rows_.size() + coefs_.size());
-    nnz_h_lag = 1 + N_ * n_;
+    nnz_h_lag = 1 + K_ * n_;
     index_style = C_STYLE;
     return true;
   }
@@ -562,10 +653,12 @@ class CondensedNlp : public Ipopt::TNLP {
     const double shrink = 1.0 - problem_->limit_margin;
     x_l[0] = problem_->T_min;
     x_u[0] = problem_->T_max;
-    for (int k = 0; k < N_; ++k) {
+    for (int k = 0; k < K_; ++k) {
       for (int i = 0; i < n_; ++i) {
-        x_l[ia_joint(k, i)] = -L.acceleration[i] * shrink;
-        x_u[ia_joint(k, i)] = L.acceleration[i] * shrink;
+        // With jerk limits the acceleration starts and ends at zero, as the state at rest does.
+        const bool end = jerk_ && (k == 0 || k == N_);
+        x_l[ia_joint(k, i)] = end ? 0.0 : -L.acceleration[i] * shrink;
+        x_u[ia_joint(k, i)] = end ? 0.0 : L.acceleration[i] * shrink;
       }
     }
     for (std::size_t r = 0; r < rows_.size(); ++r) g_l[r] = rows_[r].lo, g_u[r] = rows_[r].hi;
@@ -576,10 +669,17 @@ class CondensedNlp : public Ipopt::TNLP {
                           Number*) override {
     const double T = problem_->T_start;
     x[0] = T;
-    for (int k = 0; k < N_; ++k) {
-      const double h = problem_->fractions[k] * T;
-      for (int i = 0; i < n_; ++i) {
-        x[ia_joint(k, i)] = (problem_->v_start(i, k + 1) - problem_->v_start(i, k)) / h;
+    const auto mean = [&](int k, int i) {
+      return (problem_->v_start(i, k + 1) - problem_->v_start(i, k)) / (problem_->fractions[k] * T);
+    };
+    for (int i = 0; i < n_; ++i) {
+      if (!jerk_) {
+        for (int k = 0; k < N_; ++k) x[ia_joint(k, i)] = mean(k, i);
+        continue;
+      }
+      // Knot accelerations: the neighbouring segments' mean (zero at the ends).
+      for (int k = 0; k <= N_; ++k) {
+        x[ia_joint(k, i)] = k == 0 || k == N_ ? 0.0 : 0.5 * (mean(k - 1, i) + mean(k, i));
       }
     }
     return true;
@@ -613,7 +713,7 @@ class CondensedNlp : public Ipopt::TNLP {
       for (std::size_t r = 0; r < rows_.size(); ++r) {
         const Row& row = rows_[r];
         irow[e] = static_cast<Index>(r), jcol[e] = 0, ++e;
-        for (int j = 0; j < row.count; ++j) irow[e] = static_cast<Index>(r), jcol[e] = ia(j, row.slot), ++e;
+        for (int j = 0; j < row.count; ++j) irow[e] = static_cast<Index>(r), jcol[e] = ia(row.start + j, row.slot), ++e;
       }
       return true;
     }
@@ -621,7 +721,7 @@ class CondensedNlp : public Ipopt::TNLP {
     for (const Row& row : rows_) {
       const double s = weighted_sum(row, x);
       values[e++] = row.c1 - row.c2 / (T * T) - 2.0 * row.c3 / (T * T * T) +
-                    (row.p > 0 ? row.p * power(T, row.p - 1) * s : 0.0);
+                    (row.p != 0 ? row.p * power(T, row.p - 1) * s : 0.0);
       const double scale = power(T, row.p);
       for (int j = 0; j < row.count; ++j) values[e++] = scale * coefs_[static_cast<std::size_t>(row.first + j)];
     }
@@ -633,22 +733,22 @@ class CondensedNlp : public Ipopt::TNLP {
               Index* irow, Index* jcol, Number* values) override {
     if (values == nullptr) {
       irow[0] = 0, jcol[0] = 0;
-      for (int m = 0; m < N_ * n_; ++m) irow[1 + m] = 1 + m, jcol[1 + m] = 0;
+      for (int m = 0; m < K_ * n_; ++m) irow[1 + m] = 1 + m, jcol[1 + m] = 0;
       return true;
     }
     const double T = x[0];
-    std::fill(values, values + 1 + N_ * n_, 0.0);
+    std::fill(values, values + 1 + K_ * n_, 0.0);
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Row& row = rows_[r];
       const double l = lambda[r];
       if (l == 0.0) continue;
       double d2 = 2.0 * row.c2 / (T * T * T) + 6.0 * row.c3 / (T * T * T * T);
-      if (row.p == 2) d2 += 2.0 * weighted_sum(row, x);
+      if (row.p == 2 || row.p == -1) d2 += row.p * (row.p - 1) * power(T, row.p - 2) * weighted_sum(row, x);
       values[0] += l * d2;
       if (row.p == 0) continue;
       const double cross = l * row.p * power(T, row.p - 1);
       for (int j = 0; j < row.count; ++j) {
-        values[ia(j, row.slot)] += cross * coefs_[static_cast<std::size_t>(row.first + j)];
+        values[ia(row.start + j, row.slot)] += cross * coefs_[static_cast<std::size_t>(row.first + j)];
       }
     }
     return true;
@@ -662,31 +762,46 @@ class CondensedNlp : public Ipopt::TNLP {
     Eigen::VectorXd knots(N_ + 1);
     for (int k = 0; k <= N_; ++k) knots[k] = T * tau_[static_cast<std::size_t>(k)];
     knots[N_] = T;
-    Eigen::MatrixXd a(n_, N_);
+    Eigen::MatrixXd a(n_, N_), jerk = Eigen::MatrixXd::Zero(n_, N_);
     for (int k = 0; k < N_; ++k) {
-      for (int i = 0; i < n_; ++i) a(i, k) = x[ia_joint(k, i)];
+      for (int i = 0; i < n_; ++i) {
+        a(i, k) = x[ia_joint(k, i)];
+        if (jerk_) jerk(i, k) = (x[ia_joint(k + 1, i)] - a(i, k)) / (knots[k + 1] - knots[k]);
+      }
     }
     out_->T = T;
-    out_->trajectory = JointTrajectory(std::move(knots), problem_->q0, problem_->v0, std::move(a));
+    out_->trajectory = JointTrajectory(std::move(knots), problem_->q0, problem_->v0, std::move(a),
+                                       std::move(jerk));
     out_->q_final = out_->trajectory.knot_positions().col(N_);
   }
 
  private:
   struct Row {
-    int slot, p, first, count;
+    int slot, p, start, first, count;  // coefs_[first + j] multiplies variable ia(start + j, slot)
     double c0, c1, c2, c3, lo, hi;
   };
 
-  static double power(double T, int p) { return p == 0 ? 1.0 : (p == 1 ? T : T * T); }
+  static double power(double T, int p) {
+    switch (p) {
+      case -3: return 1.0 / (T * T * T);
+      case -2: return 1.0 / (T * T);
+      case -1: return 1.0 / T;
+      case 0: return 1.0;
+      case 1: return T;
+      default: return T * T;
+    }
+  }
 
   double weighted_sum(const Row& row, const Number* x) const {
     double s = 0.0;
-    for (int j = 0; j < row.count; ++j) s += coefs_[static_cast<std::size_t>(row.first + j)] * x[ia(j, row.slot)];
+    for (int j = 0; j < row.count; ++j) s += coefs_[static_cast<std::size_t>(row.first + j)] * x[ia(row.start + j, row.slot)];
     return s;
   }
 
   const int n_;
   const int N_;
+  const int K_;  // acceleration variables per joint: N, or N + 1 with jerk
+  const bool jerk_;
   const std::vector<char> shape_;  // per slot: kPositionRows | kVelocityRows
   std::vector<int> joint_of_slot_, slot_of_joint_;
   const TranscriptionProblem* problem_ = nullptr;
@@ -694,6 +809,7 @@ class CondensedNlp : public Ipopt::TNLP {
   std::vector<Row> rows_;
   std::vector<double> coefs_;
   std::vector<double> tau_;
+  std::vector<double> V_, Q_, P_;  // jerk rows' coefficient scratch
 };
 
 // The rows each joint starts with: velocity rows unless it starts and ends at rest and its mean
@@ -718,22 +834,23 @@ bool add_rows_for_violations(const MotionLimits& L, const JointTrajectory& t,
   bool added = false;
   for (int i = 0; i < t.dof(); ++i) {
     char& mask = (*rows)[static_cast<std::size_t>(i)];
-    if (!(mask & kVelocityRows) &&
-        t.knot_velocities().row(i).cwiseAbs().maxCoeff() > L.velocity[i]) {
-      mask |= kVelocityRows;
-      added = true;
+    if (!(mask & kVelocityRows)) {
+      // At the knots, and inside the segments where a jerk makes the velocity quadratic.
+      double v_max = 0.0;
+      for (int k = 0; k < t.segments(); ++k) {
+        double lo = 0.0, hi = 0.0, v_abs = 0.0;
+        t.extremes(i, k, &lo, &hi, &v_abs);
+        v_max = std::max(v_max, v_abs);
+      }
+      if (v_max > L.velocity[i]) {
+        mask |= kVelocityRows;
+        added = true;
+      }
     }
     if (mask & kPositionRows) continue;
     for (int k = 0; k < t.segments(); ++k) {
-      const double h = t.knots()[k + 1] - t.knots()[k];
-      const double q = t.knot_positions()(i, k), v = t.knot_velocities()(i, k);
-      const double a = t.accelerations()(i, k);
-      const double q_end = q + v * h + 0.5 * a * h * h;
-      double lo = std::min(q, q_end), hi = std::max(q, q_end);
-      if (a != 0.0 && -v / a > 0.0 && -v / a < h) {
-        const double turn = q - 0.5 * v * v / a;
-        lo = std::min(lo, turn), hi = std::max(hi, turn);
-      }
+      double lo = 0.0, hi = 0.0, v_abs = 0.0;
+      t.extremes(i, k, &lo, &hi, &v_abs);
       if (lo < L.lower[i] || hi > L.upper[i]) {
         mask |= kPositionRows;
         added = true;
@@ -784,10 +901,11 @@ struct TranscriptionSolver::Impl {
   std::uint64_t clock = 0;
   Settings settings;
 
-  CondensedEntry& condensed_entry(int dof, int segments, const std::vector<char>& shape) {
+  CondensedEntry& condensed_entry(int dof, int segments, const std::vector<char>& shape,
+                                  bool jerk) {
     ++clock;
     for (CondensedEntry& e : condensed) {
-      if (e.nlp->same_structure(dof, segments, shape)) {
+      if (e.nlp->same_structure(dof, segments, shape, jerk)) {
         e.used = clock;
         return e;
       }
@@ -798,7 +916,7 @@ struct TranscriptionSolver::Impl {
     CondensedEntry& e = *std::min_element(
         condensed.begin(), condensed.end(),
         [](const CondensedEntry& a, const CondensedEntry& b) { return a.used < b.used; });
-    e.nlp = new CondensedNlp(dof, segments, shape);
+    e.nlp = new CondensedNlp(dof, segments, shape, jerk);
     e.solved = false;
     e.used = clock;
     return e;
@@ -876,6 +994,10 @@ bool TranscriptionSolver::condensable(const TranscriptionProblem& p) {
 
 TranscriptionSolution TranscriptionSolver::solve(const TranscriptionProblem& problem) {
   TranscriptionSolution solution;
+  if (problem.jerk_limited && (!condensable(problem) || problem.limits->jerk.size() != problem.limits->dof())) {
+    throw std::invalid_argument(
+        "jerk-limited transcription needs the condensed formulation and one jerk limit per joint");
+  }
   if (condensable(problem)) {
     solution.condensed = true;
     // Rows only where a limit can bind (see initial_rows()); a joint whose solution leaves a
@@ -887,7 +1009,7 @@ TranscriptionSolution TranscriptionSolver::solve(const TranscriptionProblem& pro
     const int segments = static_cast<int>(problem.fractions.size());
     for (;;) {
       shape_of(row_mask, &joint_of_slot, &shape);
-      CondensedEntry& entry = impl_->condensed_entry(dof, segments, shape);
+      CondensedEntry& entry = impl_->condensed_entry(dof, segments, shape, problem.jerk_limited);
       TranscriptionSolution attempt;
       attempt.condensed = true;
       attempt.solves = solution.solves;

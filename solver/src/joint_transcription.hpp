@@ -75,6 +75,9 @@ struct TranscriptionProblem {
   double smoothing_weight = 0.0;  ///< w in the objective T + w ∫ |q̈|² dt
   /// Use the condensed formulation when the problem allows it (see above) [true].
   bool condense = true;
+  /// Piecewise-linear accelerations (zero at both ends) under limits->jerk [false]; condensed
+  /// formulation only (solve() throws std::invalid_argument otherwise).
+  bool jerk_limited = false;
   /// Warm start: duration and the state at each knot (dof x N+1).
   double T_start = 1.0;
   Eigen::MatrixXd q_start, v_start;

@@ -103,6 +103,18 @@ MotionResult validate_state(const MotionLimits& limits, const JointVector& value
 }
 
 MotionResult validate(const MotionLimits& limits, const MotionInput& input, std::string* message) {
+  if (limits.jerk.size() != 0) {
+    if (limits.jerk.size() != limits.dof()) {
+      return fail(message, format("limits.jerk has %d values, the chain has %d joints",
+                                  static_cast<int>(limits.jerk.size()), limits.dof()));
+    }
+    for (int i = 0; i < limits.dof(); ++i) {
+      if (std::isfinite(limits.jerk[i]) && limits.jerk[i] > 0.0) continue;
+      return fail(message, format("%s = %g %s/s^3: must be finite and > 0",
+                                  label(limits, "limits.jerk", i).c_str(), limits.jerk[i],
+                                  limits.unit(i)));
+    }
+  }
   if (validate_state(limits, input.q0, "q0", 'q', message) != MotionResult::kOk ||
       validate_state(limits, input.qf, "qf", 'q', message) != MotionResult::kOk) {
     return MotionResult::kInvalidInput;

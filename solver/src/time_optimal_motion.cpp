@@ -44,6 +44,11 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   if (validate(limits_, input, &message) != MotionResult::kOk) {
     return fail(output, MotionResult::kInvalidInput, message);
   }
+  const bool jerk_limited = limits_.jerk.size() != 0;
+  if (jerk_limited && options_.formulation != Formulation::kCondensed) {
+    return fail(output, MotionResult::kInvalidInput,
+                "limits.jerk: jerk limits need formulation kCondensed");
+  }
   const int n = limits_.dof();
   MotionInput to_rest{input.q0, or_zero(input.v0, n), input.qf, JointVector::Zero(n)};
   SynchronizedProfile profile;
@@ -73,6 +78,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   problem.vf = vf;
   problem.T_max = options_.max_duration_s;
   problem.condense = options_.formulation == Formulation::kCondensed;
+  problem.jerk_limited = jerk_limited;
   internal::warm_start(profile, &problem);
 
   const auto start = std::chrono::steady_clock::now();

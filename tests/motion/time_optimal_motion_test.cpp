@@ -1,8 +1,10 @@
 #include "dockplan/solver/time_optimal_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "dockplan/solver/synchronized_profile.hpp"
@@ -168,6 +170,83 @@ TEST(TimeOptimalMotion, CondensedAddsPositionRowsWhenAJointWouldLeaveItsRange) {
   expect_within_limits_densely(L, out.trajectory);
   expect_reaches(out.trajectory, in.qf, JointVector::Zero(2));
   EXPECT_GE(out.duration_s, out.analytic_s * (1.0 - 1e-7));
+}
+
+MotionLimits with_jerk(MotionLimits L, double jerk_over_acceleration) {
+  L.jerk = jerk_over_acceleration * L.acceleration;
+  return L;
+}
+
+TEST(TimeOptimalMotion, JerkLimitsHoldEverywhereWithContinuousAcceleration) {
+  const MotionLimits L = with_jerk(motion_limits(), 4.0);
+  TimeOptimalMotion motion(L);
+  std::mt19937_64 rng(25);
+  for (int c = 0; c < 10; ++c) {
+    const MotionInput in{random_q(rng), {}, random_q(rng), {}};
+    MotionOutput out;
+    ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << "case " << c << ": " << out.message;
+    EXPECT_TRUE(out.limits.ok) << out.limits.violation;
+    expect_within_limits_densely(L, out.trajectory);
+    expect_reaches(out.trajectory, in.qf, JointVector::Zero(L.dof()));
+    // A jerk limit costs time: never faster than the jerk-free optimum.
+    EXPECT_GT(out.duration_s, out.analytic_s) << "case " << c;
+    // Independently of the trajectory's own jerks: acceleration differences over dense samples,
+    // which also catch a jump at a knot.
+    const int n = L.dof();
+    JointVector a(n), a_prev(n);
+    constexpr int kSamples = 4000;
+    const double dt = out.duration_s / kSamples;
+    out.trajectory.sample(0.0, nullptr, nullptr, a_prev.data());
+    EXPECT_LT(a_prev.cwiseAbs().maxCoeff(), 1e-9);
+    for (int k = 1; k <= kSamples; ++k) {
+      out.trajectory.sample(std::min(k * dt, out.duration_s * (1.0 - 1e-12)), nullptr, nullptr,
+                            a.data());
+      for (int i = 0; i < n; ++i) {
+        ASSERT_LE(std::abs(a[i] - a_prev[i]), L.jerk[i] * dt * (1.0 + 1e-6) + 1e-9)
+            << "case " << c << " joint " << i << " t " << k * dt;
+      }
+      a_prev = a;
+    }
+    EXPECT_LT(a.cwiseAbs().maxCoeff(), L.jerk.maxCoeff() * dt * 2.0);  // back to zero at T
+  }
+}
+
+TEST(TimeOptimalMotion, JerkLimitedLongMoveMatchesTheClosedForm) {
+  // One joint, vmax 1, amax 2, jmax 8 (a²/j = 0.5 <= vmax: the acceleration reaches amax), from
+  // rest to rest over 5 rad: jerk up, hold, down, cruise, and mirrored, T = Δ/v + v/a + a/j.
+  MotionLimits L = uniform_limits(1, 1.0, 2.0);
+  L.jerk = JointVector::Constant(1, 8.0);
+  const double T_exact = 5.0 / 1.0 + 1.0 / 2.0 + 2.0 / 8.0;
+  for (const int segments : {16, 48}) {
+    TimeOptimalOptions options;
+    options.segments = segments;
+    TimeOptimalMotion motion(L, options);
+    MotionOutput out;
+    ASSERT_EQ(motion.solve({JointVector::Zero(1), {}, JointVector::Constant(1, 5.0), {}}, &out),
+              MotionResult::kOk) << out.message;
+    // A discretisation of the exact problem (piecewise-linear accelerations on a fixed mesh):
+    // never faster than its optimum, and closer on a finer mesh (measured: 1.2 % at 16
+    // segments, 0.19 % at 48).
+    EXPECT_GE(out.duration_s, T_exact * (1.0 - 1e-6));
+    EXPECT_LT(out.duration_s, T_exact * (segments >= 48 ? 1.005 : 1.02));
+    expect_within_limits_densely(L, out.trajectory);
+  }
+}
+
+TEST(TimeOptimalMotion, RejectsBadJerkLimits) {
+  std::mt19937_64 rng(26);
+  MotionLimits L = with_jerk(motion_limits(), 4.0);
+  L.jerk[2] = -1.0;
+  TimeOptimalMotion motion(L);
+  MotionOutput out;
+  const MotionInput in{random_q(rng), {}, random_q(rng), {}};
+  EXPECT_EQ(motion.solve(in, &out), MotionResult::kInvalidInput);
+  EXPECT_THAT(out.message, ::testing::HasSubstr("limits.jerk[2] (" + L.names[2] + ") = -1"));
+  TimeOptimalOptions full_state;
+  full_state.formulation = Formulation::kFullState;
+  TimeOptimalMotion reference(with_jerk(motion_limits(), 4.0), full_state);
+  EXPECT_EQ(reference.solve(in, &out), MotionResult::kInvalidInput);
+  EXPECT_THAT(out.message, ::testing::HasSubstr("kCondensed"));
 }
 
 }  // namespace

@@ -28,6 +28,9 @@ struct MotionLimits {
   JointVector upper;
   JointVector velocity;
   JointVector acceleration;
+  /// Jerk limits, rad/s³ (m/s³) [empty: none]. When set (dof() values, each > 0), only
+  /// TimeOptimalMotion's condensed formulation plans with them (piecewise-linear accelerations).
+  JointVector jerk;
   std::vector<std::string> names;
   std::vector<bool> prismatic;
 
@@ -46,7 +49,8 @@ struct MotionInput {
 };
 
 /// Checks a request against limits: sizes, NaN/Inf, positions inside the limits, |v| within the
-/// velocity limit, and that a moving joint can still brake before its position limit. Returns
+/// velocity limit, that a moving joint can still brake before its position limit, and that jerk
+/// limits, when given, are one positive finite value per joint. Returns
 /// kOk or kInvalidInput; on failure *message (when not null) names the field, the joint and the
 /// value, e.g. "qf[2] (elbow) = 3.1 rad is outside the position limits [-2.618, 2.618] rad".
 /// Allocates only when it fails.

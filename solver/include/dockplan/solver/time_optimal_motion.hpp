@@ -1,7 +1,8 @@
 #pragma once
 // Time-optimal joint motion by direct transcription and Ipopt: from (q0, q̇0) to (qf, q̇f) for all
-// joints together, free final time, per-joint position, velocity and acceleration limits that hold
-// at every t (not only at the knots), warm-started from the analytic synchronized profile.
+// joints together, free final time, per-joint position, velocity and acceleration limits (and
+// jerk limits when MotionLimits::jerk is set) that hold at every t (not only at the knots),
+// warm-started from the analytic synchronized profile.
 
 #include <memory>
 #include <string>
@@ -82,7 +83,8 @@ class TimeOptimalMotion {
   TimeOptimalMotion& operator=(TimeOptimalMotion&&) noexcept;
 
   /// Validates input (errors name the field, the joint and the value), warm-starts from the
-  /// synchronized profile and solves. kOk only when Ipopt converged and the dense limit check of
+  /// synchronized profile and solves. With jerk limits the accelerations are piecewise linear,
+  /// zero at both ends (kCondensed only); the analytic T* then stays a lower bound. kOk only when Ipopt converged and the dense limit check of
   /// the trajectory passed.
   MotionResult solve(const MotionInput& input, MotionOutput* output);
 
