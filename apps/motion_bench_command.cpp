@@ -34,6 +34,7 @@ struct BenchArgs {
   std::string mesh = "aligned";
   std::string formulation = "condensed";
   std::string arrival = "rest";
+  double jerk_ratio = 0.0;
   unsigned seed = 5;
   bool json = false;
 };
@@ -82,7 +83,7 @@ double thread_cpu_ms() {
 
 struct PointToPoint {
   std::vector<double> gaps, ipopt_ms, ipopt_cpu_ms, analytic, iterations;
-  int resolves = 0;  // condensed: cases that needed a second solve with position rows
+  int resolves = 0;  // condensed: cases that needed a second solve with more rows
   int limits_ok = 0;
   int failures = 0;
 };
@@ -94,7 +95,9 @@ PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLim
                                         : solver::MeshPolicy::kProfileAligned;
   options.formulation = args.formulation == "full-state" ? solver::Formulation::kFullState
                                                          : solver::Formulation::kCondensed;
-  solver::TimeOptimalMotion motion(limits, options);
+  solver::MotionLimits motion_limits = limits;
+  if (args.jerk_ratio > 0.0) motion_limits.jerk = args.jerk_ratio * limits.acceleration;
+  solver::TimeOptimalMotion motion(motion_limits, options);
   std::mt19937_64 rng(args.seed);
   PointToPoint out;
   for (int c = 0; c < args.cases; ++c) {
@@ -209,6 +212,7 @@ int run(const BenchArgs& args) {
       {"segments", args.segments},
       {"mesh", args.mesh},
       {"formulation", args.formulation},
+      {"jerk_ratio", args.jerk_ratio},
       {"iterations_median", percentile(p2p.iterations, 50)},
       {"iterations_max", max_of(p2p.iterations)},
       {"resolves", p2p.resolves},
@@ -244,7 +248,7 @@ int run(const BenchArgs& args) {
   std::printf("point-to-point, %d rest-to-rest cases, %d segments (%s mesh, %s): %d failures, %d "
               "with limits ok\n", args.cases, args.segments, args.mesh.c_str(),
               args.formulation.c_str(), p2p.failures, p2p.limits_ok);
-  std::printf("  Ipopt iterations: median %.0f  max %.0f; %d cases solved again with position "
+  std::printf("  Ipopt iterations: median %.0f  max %.0f; %d cases solved again with more "
               "rows\n", percentile(p2p.iterations, 50), max_of(p2p.iterations), p2p.resolves);
   std::printf("  gap (T_ipopt - T*)/T*: min %.3e  median %.3e  p99 %.3e  max %.3e\n",
               min_of(p2p.gaps), percentile(p2p.gaps, 50), percentile(p2p.gaps, 99),
@@ -285,6 +289,11 @@ Command add_motion_bench_command(CLI::App& app) {
   sub->add_option("--arrival", args->arrival,
                   "Interception arrival: rest, free, or match (TCP moves with the vehicle)")
       ->check(CLI::IsMember({"rest", "free", "match"}))
+      ->capture_default_str();
+  sub->add_option("--jerk-ratio", args->jerk_ratio,
+                  "Point-to-point jerk limit of each joint = this x its acceleration limit, 1/s "
+                  "(0: none); the gap is then to the jerk-free T*, a lower bound")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   sub->add_flag("--json", args->json,

@@ -27,7 +27,7 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 
 struct MotionArgs {
   std::string model = default_model();
-  std::vector<double> from, to, v0;
+  std::vector<double> from, to, v0, jerk;
   bool radians = false;
   int segments = solver::TimeOptimalOptions{}.segments;
   std::string mesh = "aligned";
@@ -92,6 +92,7 @@ nlohmann::json limits_json(const solver::LimitCheck& check) {
   return {{"ok", check.ok},
           {"velocity_ratio", check.velocity_ratio},
           {"acceleration_ratio", check.acceleration_ratio},
+          {"jerk_ratio", check.jerk_ratio},
           {"position_margin", check.position_margin},
           {"violation", check.violation}};
 }
@@ -104,7 +105,8 @@ int run(const MotionArgs& args) {
   if (!args.v0.empty()) input.v0 = to_si(args.v0, chain, args.radians, "--v0");
   if (!(args.sample_period_s > 0.0)) throw std::invalid_argument("--period must be > 0 s");
 
-  const solver::MotionLimits limits = solver::MotionLimits::FromChain(chain);
+  solver::MotionLimits limits = solver::MotionLimits::FromChain(chain);
+  if (!args.jerk.empty()) limits.jerk = to_si(args.jerk, chain, args.radians, "--jerk");
   solver::SynchronizedProfile profile;
   std::string message;
   if (solver::synchronized_profile(limits, input, &profile, &message) != solver::MotionResult::kOk) {
@@ -174,7 +176,10 @@ Command add_motion_command(CLI::App& app) {
   sub->add_option("--to", args->to, "Target joint positions, deg (m for prismatic joints)")
       ->required();
   sub->add_option("--v0", args->v0, "Start joint velocities, deg/s (m/s); default: at rest");
-  sub->add_flag("--rad", args->radians, "Read --from, --to and --v0 in rad and rad/s");
+  sub->add_option("--jerk", args->jerk,
+                  "Jerk limits, deg/s^3 (m/s^3); default: none. Piecewise-linear accelerations, "
+                  "condensed formulation only");
+  sub->add_flag("--rad", args->radians, "Read --from, --to, --v0 and --jerk in rad (rad/s, rad/s^3)");
   sub->add_option("--segments", args->segments, "Transcription segments")->capture_default_str();
   sub->add_option("--mesh", args->mesh, "Knots: aligned (to the analytic profile) or uniform")
       ->check(CLI::IsMember({"aligned", "uniform"}))
