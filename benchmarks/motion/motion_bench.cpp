@@ -61,16 +61,29 @@ void BM_SynchronizedProfileMovingStart(benchmark::State& state) {
 }
 BENCHMARK(BM_SynchronizedProfileMovingStart);
 
+// Args: segments, formulation (0 condensed, 1 full state), jerk limit / acceleration limit (1/s,
+// 0: none).
 void BM_IpoptTimeOptimal(benchmark::State& state) {
   const std::vector<MotionInput> in = requests(false);
   TimeOptimalOptions options;
   options.segments = static_cast<int>(state.range(0));
-  TimeOptimalMotion motion(limits(), options);
+  options.formulation = state.range(1) == 0 ? Formulation::kCondensed : Formulation::kFullState;
+  MotionLimits L = limits();
+  if (state.range(2) > 0) L.jerk = static_cast<double>(state.range(2)) * L.acceleration;
+  TimeOptimalMotion motion(L, options);
   MotionOutput out;
   std::size_t c = 0;
   for (auto _ : state) benchmark::DoNotOptimize(motion.solve(in[c++ % in.size()], &out));
+  state.SetLabel(std::string(state.range(1) == 0 ? "condensed" : "full-state") +
+                 (state.range(2) > 0 ? ", jerk-limited" : ""));
 }
-BENCHMARK(BM_IpoptTimeOptimal)->Arg(11)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IpoptTimeOptimal)
+    ->Args({11, 0, 0})
+    ->Args({16, 0, 0})
+    ->Args({32, 0, 0})
+    ->Args({16, 1, 0})
+    ->Args({16, 0, 4})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
