@@ -68,7 +68,9 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
 
   internal::TranscriptionProblem problem;
   problem.limits = &limits_;
-  problem.fractions = options_.mesh == MeshPolicy::kUniform
+  // The jerk-free profile's switch times are not where a jerk-limited optimum switches, and its
+  // short intervals would make steep jerk rows: with jerk limits the mesh is uniform.
+  problem.fractions = options_.mesh == MeshPolicy::kUniform || jerk_limited
                           ? internal::uniform_fractions(options_.segments)
                           : internal::profile_fractions(profile, options_.segments);
   problem.limit_margin = options_.limit_margin;
@@ -80,6 +82,15 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   problem.condense = options_.formulation == Formulation::kCondensed;
   problem.jerk_limited = jerk_limited;
   internal::warm_start(profile, &problem);
+  if (jerk_limited) {
+    // The jerk-free profile, slowed down by the time its steepest acceleration ramp takes (a/j):
+    // the same path with accelerations scaled by 1/s², nearer to what the jerk limits allow.
+    double ramp = 0.0;
+    for (int i = 0; i < n; ++i) ramp = std::max(ramp, limits_.acceleration[i] / limits_.jerk[i]);
+    const double s = (problem.T_start + ramp) / problem.T_start;
+    problem.T_start *= s;
+    problem.v_start /= s;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   internal::TranscriptionSolution solution = solver_->solve(problem);

@@ -224,11 +224,11 @@ TEST(TimeOptimalMotion, JerkLimitedLongMoveMatchesTheClosedForm) {
     MotionOutput out;
     ASSERT_EQ(motion.solve({JointVector::Zero(1), {}, JointVector::Constant(1, 5.0), {}}, &out),
               MotionResult::kOk) << out.message;
-    // A discretisation of the exact problem (piecewise-linear accelerations on a fixed mesh):
-    // never faster than its optimum, and closer on a finer mesh (measured: 1.2 % at 16
-    // segments, 0.19 % at 48).
+    // A discretisation of the exact problem (piecewise-linear accelerations on a uniform mesh):
+    // never faster than its optimum, and closer on a finer mesh (measured: 3.2 % at 16
+    // segments, 0.14 % at 48, 0.055 % at 96).
     EXPECT_GE(out.duration_s, T_exact * (1.0 - 1e-6));
-    EXPECT_LT(out.duration_s, T_exact * (segments >= 48 ? 1.005 : 1.02));
+    EXPECT_LT(out.duration_s, T_exact * (segments >= 48 ? 1.005 : 1.05));
     expect_within_limits_densely(L, out.trajectory);
   }
 }

@@ -20,6 +20,8 @@ class TranscriptionSolver;
 enum class MeshPolicy {
   /// At every phase switch of the analytic warm start (all joints), the intervals between them
   /// split evenly: the warm start is a feasible point, so T_ipopt <= T* up to the tolerance.
+  /// With jerk limits the mesh is uniform instead (the jerk-free switch times say nothing about
+  /// the jerk-limited optimum's, and its short intervals make steep jerk rows).
   kProfileAligned,
   /// Evenly spaced: no knowledge of the warm start, within about amax·T²/(4·vmax·N²) of optimal.
   kUniform,
