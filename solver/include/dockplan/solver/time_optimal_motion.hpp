@@ -40,8 +40,9 @@ enum class Formulation {
 
 /// Settings of TimeOptimalMotion; defaults in brackets.
 struct TimeOptimalOptions {
-  /// Segments of the transcription [16], each with one constant acceleration per joint. With
-  /// kProfileAligned at least the number of the warm start's phase intervals (<= 2·dof + 1).
+  /// Segments of the transcription [16], each with one constant acceleration per joint (one
+  /// constant jerk with jerk limits). With kProfileAligned at least the number of the warm
+  /// start's phase intervals (<= 2·dof + 1).
   int segments = 16;
   /// Knot placement [kProfileAligned].
   MeshPolicy mesh = MeshPolicy::kProfileAligned;
