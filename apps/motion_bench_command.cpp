@@ -35,6 +35,7 @@ struct BenchArgs {
   std::string formulation = "condensed";
   std::string arrival = "rest";
   double jerk_ratio = 0.0;
+  double v0_fraction = 0.0;
   unsigned seed = 5;
   bool json = false;
 };
@@ -104,6 +105,13 @@ PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLim
     solver::MotionInput input;
     input.q0 = random_configuration(limits, 1.0, rng);
     input.qf = random_configuration(limits, 1.0, rng);
+    if (args.v0_fraction > 0.0) {
+      // From a moving start: q0 in the central 70 % so that every joint can still brake.
+      std::uniform_real_distribution<double> speed(-args.v0_fraction, args.v0_fraction);
+      input.q0 = random_configuration(limits, 0.7, rng);
+      input.v0 = solver::JointVector(limits.dof());
+      for (int i = 0; i < limits.dof(); ++i) input.v0[i] = speed(rng) * limits.velocity[i];
+    }
     solver::SynchronizedProfile profile;
     out.analytic.push_back(analytic_ns(limits, input, &profile));
     solver::MotionOutput result;
@@ -213,6 +221,7 @@ int run(const BenchArgs& args) {
       {"mesh", args.mesh},
       {"formulation", args.formulation},
       {"jerk_ratio", args.jerk_ratio},
+      {"v0_fraction", args.v0_fraction},
       {"iterations_median", percentile(p2p.iterations, 50)},
       {"iterations_max", max_of(p2p.iterations)},
       {"resolves", p2p.resolves},
@@ -245,9 +254,10 @@ int run(const BenchArgs& args) {
   }
   std::printf("motion-bench %s (%s build, 1 thread, seed %u)\n", chain.model_name().c_str(), kBuild,
               args.seed);
-  std::printf("point-to-point, %d rest-to-rest cases, %d segments (%s mesh, %s): %d failures, %d "
-              "with limits ok\n", args.cases, args.segments, args.mesh.c_str(),
-              args.formulation.c_str(), p2p.failures, p2p.limits_ok);
+  std::printf("point-to-point, %d %s cases, %d segments (%s mesh, %s): %d failures, %d "
+              "with limits ok\n", args.cases,
+              args.v0_fraction > 0.0 ? "moving-start" : "rest-to-rest", args.segments,
+              args.mesh.c_str(), args.formulation.c_str(), p2p.failures, p2p.limits_ok);
   std::printf("  Ipopt iterations: median %.0f  max %.0f; %d cases solved again with more "
               "rows\n", percentile(p2p.iterations, 50), max_of(p2p.iterations), p2p.resolves);
   std::printf("  gap (T_ipopt - T*)/T*: min %.3e  median %.3e  p99 %.3e  max %.3e\n",
@@ -294,6 +304,11 @@ Command add_motion_bench_command(CLI::App& app) {
                   "Point-to-point jerk limit of each joint = this x its acceleration limit, 1/s "
                   "(0: none); the gap is then to the jerk-free T*, a lower bound")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--v0-fraction", args->v0_fraction,
+                  "Point-to-point from a moving start: each joint's v0 uniform within this "
+                  "fraction of its velocity limit (0: rest to rest)")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   sub->add_flag("--json", args->json,

@@ -451,11 +451,12 @@ class TranscriptionNlp : public Ipopt::TNLP {
 constexpr char kPositionRows = 1;
 constexpr char kVelocityRows = 2;
 
-// A joint that starts and ends at rest with a mean speed over the warm start's T below this
+// A joint whose mean speed over the warm start's T, start speed and end speed are all below this
 // fraction of its limit starts without knot velocity rows: Ipopt's solution then has no reason
-// to make it faster than about twice its mean speed, and add_rows_for_violations() catches the
-// rest. Measured on motion-bench: at 0.5, 16 segments needed no second solve in 1000 cases but
-// 12 segments needed one in 10 %; at 0.4 neither did (for 3 % more instructions per solve).
+// to make it faster than about twice that, and add_rows_for_violations() catches the rest.
+// Measured on motion-bench (1000 cases): at 0.5, rest to rest needed no second solve at 16
+// segments but one in 10 % of cases at 12; at 0.4, none at 11-24 segments rest to rest, and
+// from starts at up to 0.8 of the velocity limit none at 16-24 segments, 1.6 % at 12.
 constexpr double kVelocityRowsMeanSpeed = 0.4;
 
 // The condensed formulation (see the header): x = [T, a_{k,s} at 1 + k·n + s], with joints in
@@ -812,14 +813,15 @@ class CondensedNlp : public Ipopt::TNLP {
   std::vector<double> V_, Q_, P_;  // jerk rows' coefficient scratch
 };
 
-// The rows each joint starts with: velocity rows unless it starts and ends at rest and its mean
-// speed is well below its limit; position rows for none (see the header).
+// The rows each joint starts with: velocity rows unless its mean, start and end speeds are all
+// well below its limit; position rows for none (see the header).
 std::vector<char> initial_rows(const TranscriptionProblem& p) {
   const MotionLimits& L = *p.limits;
   std::vector<char> rows(static_cast<std::size_t>(L.dof()), 0);
   for (int i = 0; i < L.dof(); ++i) {
     const double mean_speed = std::abs(p.qf[i] - p.q0[i]) / p.T_start;
-    if (p.v0[i] != 0.0 || p.vf[i] != 0.0 || mean_speed >= kVelocityRowsMeanSpeed * L.velocity[i]) {
+    const double speed = std::max({mean_speed, std::abs(p.v0[i]), std::abs(p.vf[i])});
+    if (speed >= kVelocityRowsMeanSpeed * L.velocity[i]) {
       rows[static_cast<std::size_t>(i)] |= kVelocityRows;
     }
   }
