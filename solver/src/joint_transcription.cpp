@@ -487,13 +487,17 @@ class CondensedNlp : public Ipopt::TNLP {
     if (p == nullptr) return;
     joint_of_slot_ = *joint_of_slot;
     slot_of_joint_.resize(static_cast<std::size_t>(n_));
-    for (int s = 0; s < n_; ++s) slot_of_joint_[static_cast<std::size_t>(joint_of_slot_[static_cast<std::size_t>(s)])] = s;
+    for (int s = 0; s < n_; ++s) {
+      slot_of_joint_[static_cast<std::size_t>(joint_of_slot_[static_cast<std::size_t>(s)])] = s;
+    }
     rows_.clear();
     coefs_.clear();
     const Eigen::VectorXd& sigma = p->fractions;
     tau_.resize(static_cast<std::size_t>(N_ + 1));
     tau_[0] = 0.0;
-    for (int k = 0; k < N_; ++k) tau_[static_cast<std::size_t>(k + 1)] = tau_[static_cast<std::size_t>(k)] + sigma[k];
+    for (std::size_t k = 0; k < static_cast<std::size_t>(N_); ++k) {
+      tau_[k + 1] = tau_[k] + sigma[static_cast<Eigen::Index>(k)];
+    }
     const MotionLimits& L = *p->limits;
     const double shrink = 1.0 - p->limit_margin;
     const auto add = [&](int slot, int power, double c0, double c1, double c2, double c3,
@@ -619,8 +623,8 @@ class CondensedNlp : public Ipopt::TNLP {
           // q_k + (third/3) h q̇_k (+ h² α_k/6 for the second inner point).
           P_.resize(static_cast<std::size_t>(K_));
           for (int m = 0; m < K_; ++m) {
-            P_[static_cast<std::size_t>(m)] =
-                Q_[static_cast<std::size_t>(m)] + third / 3.0 * sk * V_[static_cast<std::size_t>(m)];
+            const std::size_t at = static_cast<std::size_t>(m);
+            P_[at] = Q_[at] + third / 3.0 * sk * V_[at];
           }
           if (third == 2) P_[static_cast<std::size_t>(k)] += sk * sk / 6.0;
           add(slot, 2, p.q0[i], p.v0[i] * (t(k) + third / 3.0 * sk), 0.0, 0.0, lo, hi, k + 1,
@@ -714,7 +718,9 @@ class CondensedNlp : public Ipopt::TNLP {
       for (std::size_t r = 0; r < rows_.size(); ++r) {
         const Row& row = rows_[r];
         irow[e] = static_cast<Index>(r), jcol[e] = 0, ++e;
-        for (int j = 0; j < row.count; ++j) irow[e] = static_cast<Index>(r), jcol[e] = ia(row.start + j, row.slot), ++e;
+        for (int j = 0; j < row.count; ++j) {
+          irow[e] = static_cast<Index>(r), jcol[e] = ia(row.start + j, row.slot), ++e;
+        }
       }
       return true;
     }
@@ -724,7 +730,7 @@ class CondensedNlp : public Ipopt::TNLP {
       values[e++] = row.c1 - row.c2 / (T * T) - 2.0 * row.c3 / (T * T * T) +
                     (row.p != 0 ? row.p * power(T, row.p - 1) * s : 0.0);
       const double scale = power(T, row.p);
-      for (int j = 0; j < row.count; ++j) values[e++] = scale * coefs_[static_cast<std::size_t>(row.first + j)];
+      for (int j = 0; j < row.count; ++j) values[e++] = scale * coef(row, j);
     }
     return true;
   }
@@ -744,12 +750,13 @@ class CondensedNlp : public Ipopt::TNLP {
       const double l = lambda[r];
       if (l == 0.0) continue;
       double d2 = 2.0 * row.c2 / (T * T * T) + 6.0 * row.c3 / (T * T * T * T);
-      if (row.p == 2 || row.p == -1) d2 += row.p * (row.p - 1) * power(T, row.p - 2) * weighted_sum(row, x);
+      const int curvature = row.p * (row.p - 1);  // d²(T^p)/dT² = p(p − 1) T^(p−2)
+      if (curvature != 0) d2 += curvature * power(T, row.p - 2) * weighted_sum(row, x);
       values[0] += l * d2;
       if (row.p == 0) continue;
       const double cross = l * row.p * power(T, row.p - 1);
       for (int j = 0; j < row.count; ++j) {
-        values[ia(row.start + j, row.slot)] += cross * coefs_[static_cast<std::size_t>(row.first + j)];
+        values[ia(row.start + j, row.slot)] += cross * coef(row, j);
       }
     }
     return true;
@@ -793,9 +800,13 @@ class CondensedNlp : public Ipopt::TNLP {
     }
   }
 
+  double coef(const Row& row, int j) const {
+    return coefs_[static_cast<std::size_t>(row.first + j)];
+  }
+
   double weighted_sum(const Row& row, const Number* x) const {
     double s = 0.0;
-    for (int j = 0; j < row.count; ++j) s += coefs_[static_cast<std::size_t>(row.first + j)] * x[ia(row.start + j, row.slot)];
+    for (int j = 0; j < row.count; ++j) s += coef(row, j) * x[ia(row.start + j, row.slot)];
     return s;
   }
 
@@ -877,8 +888,8 @@ void shape_of(const std::vector<char>& row_mask, std::vector<int>* joint_of_slot
   }
 }
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings,
-                                                          bool condensed);
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(
+    const TranscriptionSolver::Settings& settings, bool condensed);
 
 // Condensed problems of different shapes alternate from solve to solve (which joints need rows
 // depends on the move): one application per recent shape keeps each one's structures for
@@ -942,8 +953,8 @@ struct TranscriptionSolver::Impl {
 
 namespace {
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(const TranscriptionSolver::Settings& settings,
-                                                          bool condensed) {
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(
+    const TranscriptionSolver::Settings& settings, bool condensed) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   Ipopt::OptionsList& o = *app->Options();
   o.SetIntegerValue("print_level", 0);
@@ -996,7 +1007,8 @@ bool TranscriptionSolver::condensable(const TranscriptionProblem& p) {
 
 TranscriptionSolution TranscriptionSolver::solve(const TranscriptionProblem& problem) {
   TranscriptionSolution solution;
-  if (problem.jerk_limited && (!condensable(problem) || problem.limits->jerk.size() != problem.limits->dof())) {
+  if (problem.jerk_limited &&
+      (!condensable(problem) || problem.limits->jerk.size() != problem.limits->dof())) {
     throw std::invalid_argument(
         "jerk-limited transcription needs the condensed formulation and one jerk limit per joint");
   }
