@@ -284,7 +284,8 @@ Command add_motion_bench_command(CLI::App& app) {
       "motion-bench", "Measure time-optimal motion: gap to the analytic profile, solve times, "
                       "interception accuracy (Release build, one thread)");
   sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
-  sub->add_option("--cases", args->cases, "Random point-to-point cases (rest to rest unless --v0-fraction)")
+  sub->add_option("--cases", args->cases,
+                  "Random point-to-point cases (rest to rest unless --v0-fraction)")
       ->capture_default_str();
   sub->add_option("--interception-cases", args->interception_cases,
                   "Random drifting-vehicle interception cases")
