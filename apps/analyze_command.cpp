@@ -27,7 +27,7 @@ struct AnalyzeArgs {
   std::string study = default_study("quick");
   std::string out = "dockplan-out";
   int threads = 0;
-  double seed_spacing_m = planner::AnalysisOptions{}.seed_spacing_m;
+  double seed_spacing_m = planner::PoseSearch{}.seed_spacing_m;
   bool no_cache = false;
   bool quiet = false;
 };
@@ -38,7 +38,7 @@ int run_analyze(const AnalyzeArgs& args) {
   const planner::ModelFiles files = planner::find_model_files(args.model);
   planner::AnalysisOptions options;
   options.threads = args.threads;
-  options.seed_spacing_m = args.seed_spacing_m;
+  options.search.seed_spacing_m = args.seed_spacing_m;
   if (!args.quiet) options.progress = [](std::string_view line) { std::cerr << "analyze: " << line << "\n"; };
 
   const planner::AnalysisCache cache;

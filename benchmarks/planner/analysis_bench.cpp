@@ -100,8 +100,8 @@ BENCHMARK(BM_AnalyzeQuick)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::
 void BM_AnalyzeReference(benchmark::State& state) {
   const Study study = load_study(DOCKPLAN_SOURCE_DIR "/models/studies/reference.yaml");
   AnalysisOptions options;
-  options.seed_spacing_m = static_cast<double>(state.range(0)) / 1000.0;
-  options.multistart_seeds = static_cast<int>(state.range(1));
+  options.search.seed_spacing_m = static_cast<double>(state.range(0)) / 1000.0;
+  options.search.multistart_seeds = static_cast<int>(state.range(1));
   double poses = 0.0, feasible = 0.0, guaranteed = 0.0;
   for (auto _ : state) {
     const Analysis a = analyze(chain(), &clearance(), study, options);

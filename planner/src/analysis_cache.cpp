@@ -65,9 +65,7 @@ std::string analysis_cache_key(const ModelFiles& model, const Study& study, cons
       {"joint_limits", model.joint_limits.empty() ? "" : file_sha256(model.joint_limits)},
       {"srdf", model.srdf.empty() ? "" : file_sha256(model.srdf)},
       {"study", study_to_json(study)},
-      {"seed_spacing_m", options.seed_spacing_m},
-      {"max_sweeps", options.max_sweeps},
-      {"multistart_seeds", options.multistart_seeds}};
+      {"pose_search", pose_search_to_json(options.search)}};
   return sha256_hex(inputs.dump());
 }
 

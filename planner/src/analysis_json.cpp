@@ -149,13 +149,20 @@ nlohmann::json study_to_json(const Study& study) {
           {"reference_link", study.reference_link}};
 }
 
+nlohmann::json pose_search_to_json(const PoseSearch& search) {
+  return {{"seed_spacing_m", search.seed_spacing_m},
+          {"multistart_seeds", search.multistart_seeds},
+          {"max_sweeps", search.max_sweeps}};
+}
+
 void write_analysis_json(const Analysis& analysis, std::ostream& out) {
   const nlohmann::json model = {{"name", analysis.model_name},
                                 {"sha256", analysis.model_sha256},
                                 {"limits_sha256", analysis.limits_sha256},
                                 {"joint_names", analysis.joint_names}};
   out << "{\"format\":\"" << kAnalysisFormat << "\",\n\"model\":" << model.dump()
-      << ",\n\"study\":" << study_to_json(analysis.study).dump() << ",\n\"directions\":[\n";
+      << ",\n\"study\":" << study_to_json(analysis.study).dump()
+      << ",\n\"pose_search\":" << pose_search_to_json(analysis.search).dump() << ",\n\"directions\":[\n";
   for (std::size_t d = 0; d < analysis.directions.size(); ++d) {
     if (d) out << ",\n";
     write_direction(analysis.directions[d], out);

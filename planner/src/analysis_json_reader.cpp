@@ -242,6 +242,23 @@ class Reader {
     return study;
   }
 
+  PoseSearch pose_search(const json& object) const {
+    PoseSearch search;
+    search.seed_spacing_m = get<double>(object, "seed_spacing_m", "pose_search.");
+    search.multistart_seeds = get<int>(object, "multistart_seeds", "pose_search.");
+    search.max_sweeps = get<int>(object, "max_sweeps", "pose_search.");
+    if (!(search.seed_spacing_m > 0.0 && std::isfinite(search.seed_spacing_m))) {
+      fail("pose_search.seed_spacing_m", "is " + std::to_string(search.seed_spacing_m) + ", must be > 0");
+    }
+    if (search.multistart_seeds < 1) {
+      fail("pose_search.multistart_seeds", "is " + std::to_string(search.multistart_seeds) + ", must be >= 1");
+    }
+    if (search.max_sweeps < 0) {
+      fail("pose_search.max_sweeps", "is " + std::to_string(search.max_sweeps) + ", must be >= 0");
+    }
+    return search;
+  }
+
   Analysis read(std::istream& in) const {
     json root;
     try {
@@ -265,6 +282,8 @@ class Reader {
     const json& directions = at(root, "directions", "");
     if (!directions.is_array()) fail("directions", "is " + type_of(directions) + ", expected an array");
     analysis.study = study(at(root, "study", ""), directions);
+    // Files written before the search was recorded used the defaults.
+    if (root.is_object() && root.contains("pose_search")) analysis.search = pose_search(root["pose_search"]);
     const int dof = static_cast<int>(analysis.joint_names.size());
     for (std::size_t k = 0; k < directions.size(); ++k) {
       analysis.directions.push_back(

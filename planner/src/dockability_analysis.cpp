@@ -103,7 +103,7 @@ class Analyzer {
     for (std::size_t d = 0; d < work_.size(); ++d) prepare(d);
 
     // Multi-start on a coarse sub-grid of every direction, all shared out at once.
-    const int stride = std::max(1, static_cast<int>(std::lround(options_.seed_spacing_m / study_.grid.step_m)));
+    const int stride = std::max(1, static_cast<int>(std::lround(options_.search.seed_spacing_m / study_.grid.step_m)));
     std::vector<std::pair<int, int>> coarse;
     for (std::size_t d = 0; d < work_.size(); ++d) {
       for (int i = 0; i < n; ++i) {
@@ -130,6 +130,7 @@ class Analyzer {
     analysis.model_name = chain_.model_name();
     for (const auto& joint : chain_.joints()) analysis.joint_names.push_back(joint.name);
     analysis.study = study_;
+    analysis.search = options_.search;
     analysis.directions.resize(work_.size());
     std::atomic<int> directions_done{0};
     internal::parallel_for(static_cast<int>(work_.size()), options_.threads, [&](int d) {
@@ -153,7 +154,7 @@ class Analyzer {
   static solver::DockingPoseOptions solver_options(const solver::KinematicChain& chain, const Study& study,
                                                    const AnalysisOptions& analysis) {
     solver::DockingPoseOptions options;
-    options.seeds = analysis.multistart_seeds;
+    options.seeds = analysis.search.multistart_seeds;
     options.mode = study.mode;
     options.roll_rad = study.vehicle_roll_rad;
     options.clearance_m = study.clearance_m;
@@ -203,7 +204,7 @@ class Analyzer {
     seeds.reserve(64);
     std::string log;
     long clock = 0;  // coarse poses carry stamp 0: every path's first look takes them
-    for (int sweep = 0; sweep < options_.max_sweeps; ++sweep) {
+    for (int sweep = 0; sweep < options_.search.max_sweeps; ++sweep) {
       bool changed = false;
       long solves = 0;
       for (int step = 0; step < n * n; ++step) {

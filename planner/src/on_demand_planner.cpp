@@ -221,6 +221,7 @@ void OnDemandPlanner::run() {
       Study study = analysis_.study;
       study.directions = {direction};
       AnalysisOptions analysis_options = options_.analysis;
+      analysis_options.search = analysis_.search;  // search as the study's directions were
       analysis_options.progress = [&s](std::string_view) {
         if (s.stopping) throw Cancelled{};
       };

@@ -98,6 +98,18 @@ TEST(AnalysisFiles, WriteReadWriteGivesTheSameBytesAndFields) {
   }
 }
 
+// The pose search is recorded, so that an on-demand solve of another direction searches the same
+// way; a file from before it was recorded reads as the defaults it was made with.
+TEST(AnalysisFiles, PoseSearchIsRecorded) {
+  Analysis a = small_analysis();
+  EXPECT_EQ(a.search, PoseSearch{}) << "analyze() records the search it ran with";
+  a.search = PoseSearch{.seed_spacing_m = 0.3, .multistart_seeds = 7, .max_sweeps = 2};
+  EXPECT_EQ(read_text(json_text(a)).search, a.search);
+  nlohmann::json root = nlohmann::json::parse(json_text(a));
+  root.erase("pose_search");
+  EXPECT_EQ(read_text(root.dump()).search, PoseSearch{});
+}
+
 // Edits the written JSON, reads it and returns the error (empty when it read).
 std::string error_after(const std::function<void(nlohmann::json&)>& edit) {
   nlohmann::json root = nlohmann::json::parse(json_text(small_analysis()));
@@ -148,6 +160,12 @@ TEST(AnalysisFiles, MalformedFilesNameTheField) {
                "directions[0].nominal_pose[0]: 100000 is outside [-1, ");
   expect_error(error_after([](nlohmann::json& j) { j["directions"][0]["optimal"]["mec"] = {{"u_m", 0.0}}; }),
                "directions[0].optimal.mec.v_m: missing");
+  expect_error(error_after([](nlohmann::json& j) { j["pose_search"]["seed_spacing_m"] = -0.2; }),
+               "pose_search.seed_spacing_m: is -0.2");
+  expect_error(error_after([](nlohmann::json& j) { j["pose_search"].erase("max_sweeps"); }),
+               "pose_search.max_sweeps: missing");
+  expect_error(error_after([](nlohmann::json& j) { j["pose_search"]["multistart_seeds"] = 0; }),
+               "pose_search.multistart_seeds: is 0, must be >= 1");
   EXPECT_THROW(read_text("{not json"), AnalysisFileError);
   EXPECT_THROW(read_analysis_file("/nonexistent/analysis.json"), AnalysisFileError);
 }

@@ -130,6 +130,27 @@ TEST(OnDemandPlanner, SolvesADirectionOutsideTheStudyAsItsAnalysisWouldThenLooks
   EXPECT_EQ(analysed.heading_rad, 180.0 * kDeg);
 }
 
+// The study was analysed with another pose search than the default (as analysis.json records
+// it): the on-demand solve searches the same way, not with the default.
+TEST(OnDemandPlanner, SolvesWithTheAnalysisPoseSearch) {
+  const PoseSearch sparse{.seed_spacing_m = 0.4, .multistart_seeds = 2, .max_sweeps = 0};
+  AnalysisOptions sparse_options;
+  sparse_options.search = sparse;
+  Analysis study = analyze(chain(), nullptr, small_study("[180]"), sparse_options);
+  study.model_sha256 = std::string(64, 'd');
+  ASSERT_EQ(study.search, sparse);
+  Analysis expected = analyze(chain(), nullptr, small_study("[200]"), sparse_options);
+  expected.model_sha256 = study.model_sha256;
+  const Analysis with_defaults = analyze(chain(), nullptr, small_study("[200]"));
+  ASSERT_NE(expected.directions[0].metric_mps, with_defaults.directions[0].metric_mps)
+      << "the test needs a search whose result differs from the default's";
+
+  OnDemandPlanner planner(study, chain(), nullptr, {}, options(30.0));
+  const PlanAnswer solved = answer_of(planner, query(200.0));
+  ASSERT_TRUE(solved.solved_on_demand) << solved.message;
+  expect_same_plan(solved, PlanLookup(expected, chain()).answer(query(200.0)));
+}
+
 TEST(OnDemandPlanner, BeyondTheBoundOrOffIsOutsideStudyNamingAnglesAndBound) {
   OnDemandPlanner planner(study_analysis(), chain(), nullptr, {}, options(30.0));
   bool waited = true;

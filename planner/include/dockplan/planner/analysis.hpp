@@ -71,14 +71,34 @@ struct DirectionAnalysis {
   double manipulability_spearman = 0.0;
 };
 
-/// A whole analysis: the model it was computed for, the study, one entry per study direction
-/// (in the study's order).
+/// How the analysis searches for docking poses: the settings besides the study that change its
+/// result, recorded in analysis.json (`pose_search`) so that a later solve of another direction
+/// (the service's on-demand solve) searches the same way.
+struct PoseSearch {
+  /// Spacing of the paths solved by multi-start (DockingPoseSolver::solve_all), m [0.2]. All other
+  /// paths, and these again, are solved by continuation: seeded from the poses of their solved
+  /// neighbours (solve_from), sweeping the grid until no new pose appears. A feasible island or a
+  /// branch narrower than this spacing and not connected to one it reaches can be missed.
+  double seed_spacing_m = 0.2;
+  /// Deterministic multi-start seeds per seeding path (DockingPoseOptions::seeds) [16]. Each
+  /// branch spans many seeding paths and continuation carries a pose found at any of them to
+  /// the whole branch, so a few seeds per path find what 64 find at one path.
+  int multistart_seeds = 16;
+  /// Most continuation sweeps per direction (alternating raster order) [6].
+  int max_sweeps = 6;
+
+  bool operator==(const PoseSearch&) const = default;
+};
+
+/// A whole analysis: the model it was computed for, the study, the pose search, one entry per
+/// study direction (in the study's order).
 struct Analysis {
   std::string model_name;
   std::string model_sha256;   ///< SHA-256 of the URDF file's bytes, hex
   std::string limits_sha256;  ///< SHA-256 of the joint_limits.yaml bytes, hex ("" when none)
   std::vector<std::string> joint_names;
   Study study;
+  PoseSearch search;
   std::vector<DirectionAnalysis> directions;
 };
 

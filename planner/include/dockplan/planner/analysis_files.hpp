@@ -22,7 +22,12 @@ inline constexpr const char* kAnalysisFormat = "dockplan.analysis/1";
 /// canonical form the cache key hashes, so a reworded file that means the same study still hits.
 nlohmann::json study_to_json(const Study& study);
 
+/// The pose search as analysis.json records it (`pose_search`): seed_spacing_m,
+/// multistart_seeds, max_sweeps. Also hashed into the cache key.
+nlohmann::json pose_search_to_json(const PoseSearch& search);
+
 /// analysis.json text: `format`, `model` (name, sha256, limits_sha256, joint_names), `study`,
+/// `pose_search`,
 /// `directions[]` with heading_deg, pitch_deg, offsets_m, pose_count, metric_mps, poses (rows
 /// [i, j, s, q_0 … q_{k-1}]), pose_clearance_m, pose_manipulability, nominal_pose (index into
 /// poses per path, -1 where infeasible), feasible_region and guaranteed_region (count, labels,

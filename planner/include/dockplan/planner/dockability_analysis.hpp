@@ -13,22 +13,13 @@
 
 namespace dockplan::planner {
 
-/// How the analysis runs; none of these but seed_spacing_m changes the result.
+/// How the analysis runs; only `search` changes the result (and is recorded in it).
 struct AnalysisOptions {
   /// Worker threads; 0 = every core (std::thread::hardware_concurrency) [0]. The result is the
   /// same for any count: every path's work and its order are fixed, threads only share it out.
   int threads = 0;
-  /// Spacing of the paths solved by multi-start (DockingPoseSolver::solve_all), m [0.2]. All other
-  /// paths, and these again, are solved by continuation: seeded from the poses of their solved
-  /// neighbours (solve_from), sweeping the grid until no new pose appears. A feasible island or a
-  /// branch narrower than this spacing and not connected to one it reaches can be missed.
-  double seed_spacing_m = 0.2;
-  /// Deterministic multi-start seeds per seeding path (DockingPoseOptions::seeds) [16]. Each
-  /// branch spans many seeding paths and continuation carries a pose found at any of them to
-  /// the whole branch, so a few seeds per path find what 64 find at one path.
-  int multistart_seeds = 16;
-  /// Most continuation sweeps per direction (alternating raster order) [6].
-  int max_sweeps = 6;
+  /// Multi-start spacing, seeds and continuation sweeps [PoseSearch's defaults].
+  PoseSearch search;
   /// Called with a one-line status as work completes (from worker threads, serialised); may be
   /// empty.
   std::function<void(std::string_view)> progress;

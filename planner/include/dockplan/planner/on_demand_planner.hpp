@@ -34,9 +34,9 @@ struct OnDemandOptions {
   int max_pending_directions = 4;
   /// Queries waiting for a solve at once [64], >= 1; more are answered kOutsideStudy (busy).
   int max_waiting_queries = 64;
-  /// How a direction is analysed. Must equal the options the study was analysed with (they
-  /// change results: seed spacing, seeds, sweeps) for on-demand answers to agree with analysed
-  /// ones [AnalysisOptions defaults, but threads 1: a solve leaves the other cores to serving].
+  /// How a direction is analysed [AnalysisOptions defaults, but threads 1: a solve leaves the
+  /// other cores to serving]. `search` is ignored: the analysis's own (Analysis::search, read
+  /// from analysis.json) is used, so on-demand answers search as the analysed ones did.
   /// progress is the planner's own (it cancels a solve at shutdown).
   AnalysisOptions analysis = [] {
     AnalysisOptions options;
