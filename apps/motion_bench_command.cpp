@@ -22,6 +22,7 @@
 #include "dockplan/solver/time_optimal_motion.hpp"
 #include "latency_stats.hpp"
 #include "model_paths.hpp"
+#include "transcription_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -30,9 +31,7 @@ struct BenchArgs {
   std::string model = default_model();
   int cases = 1000;
   int interception_cases = 100;
-  int segments = solver::TimeOptimalOptions{}.segments;
-  std::string mesh = "aligned";
-  std::string formulation = "condensed";
+  TranscriptionFlags transcription;
   std::string arrival = "rest";
   double jerk_ratio = 0.0;
   double v0_fraction = 0.0;
@@ -90,12 +89,7 @@ struct PointToPoint {
 };
 
 PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLimits& limits) {
-  solver::TimeOptimalOptions options;
-  options.segments = args.segments;
-  options.mesh = args.mesh == "uniform" ? solver::MeshPolicy::kUniform
-                                        : solver::MeshPolicy::kProfileAligned;
-  options.formulation = args.formulation == "full-state" ? solver::Formulation::kFullState
-                                                         : solver::Formulation::kCondensed;
+  solver::TimeOptimalOptions options = args.transcription.options();
   solver::MotionLimits motion_limits = limits;
   if (args.jerk_ratio > 0.0) motion_limits.jerk = args.jerk_ratio * limits.acceleration;
   solver::TimeOptimalMotion motion(motion_limits, options);
@@ -217,9 +211,9 @@ int run(const BenchArgs& args) {
       {"threads", 1},
       {"seed", args.seed},
       {"cases", args.cases},
-      {"segments", args.segments},
-      {"mesh", args.mesh},
-      {"formulation", args.formulation},
+      {"segments", args.transcription.segments},
+      {"mesh", args.transcription.mesh},
+      {"formulation", args.transcription.formulation},
       {"jerk_ratio", args.jerk_ratio},
       {"v0_fraction", args.v0_fraction},
       {"iterations_median", percentile(p2p.iterations, 50)},
@@ -256,8 +250,8 @@ int run(const BenchArgs& args) {
               args.seed);
   std::printf("point-to-point, %d %s cases, %d segments (%s mesh, %s): %d failures, %d "
               "with limits ok\n", args.cases,
-              args.v0_fraction > 0.0 ? "moving-start" : "rest-to-rest", args.segments,
-              args.mesh.c_str(), args.formulation.c_str(), p2p.failures, p2p.limits_ok);
+              args.v0_fraction > 0.0 ? "moving-start" : "rest-to-rest", args.transcription.segments,
+              args.transcription.mesh.c_str(), args.transcription.formulation.c_str(), p2p.failures, p2p.limits_ok);
   std::printf("  Ipopt iterations: median %.0f  max %.0f; %d cases solved again with more "
               "rows\n", percentile(p2p.iterations, 50), max_of(p2p.iterations), p2p.resolves);
   std::printf("  gap (T_ipopt - T*)/T*: min %.3e  median %.3e  p99 %.3e  max %.3e\n",
@@ -290,14 +284,7 @@ Command add_motion_bench_command(CLI::App& app) {
   sub->add_option("--interception-cases", args->interception_cases,
                   "Random drifting-vehicle interception cases")
       ->capture_default_str();
-  sub->add_option("--segments", args->segments, "Transcription segments")->capture_default_str();
-  sub->add_option("--mesh", args->mesh, "Knots: aligned (to the analytic profile) or uniform")
-      ->check(CLI::IsMember({"aligned", "uniform"}))
-      ->capture_default_str();
-  sub->add_option("--formulation", args->formulation,
-                  "Transcription variables: condensed (T and accelerations) or full-state")
-      ->check(CLI::IsMember({"condensed", "full-state"}))
-      ->capture_default_str();
+  add_transcription_flags(sub, &args->transcription);
   sub->add_option("--arrival", args->arrival,
                   "Interception arrival: rest, free, or match (TCP moves with the vehicle)")
       ->check(CLI::IsMember({"rest", "free", "match"}))

@@ -19,6 +19,7 @@
 #include "dockplan/solver/synchronized_profile.hpp"
 #include "dockplan/solver/time_optimal_motion.hpp"
 #include "model_paths.hpp"
+#include "transcription_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -29,9 +30,7 @@ struct MotionArgs {
   std::string model = default_model();
   std::vector<double> from, to, v0, jerk;
   bool radians = false;
-  int segments = solver::TimeOptimalOptions{}.segments;
-  std::string mesh = "aligned";
-  std::string formulation = "condensed";
+  TranscriptionFlags transcription;
   double sample_period_s = 0.01;
   bool json = false;
   std::string csv;
@@ -115,12 +114,7 @@ int run(const MotionArgs& args) {
   const solver::LimitCheck analytic_check =
       solver::check_limits(limits, solver::JointTrajectory::FromProfile(profile));
 
-  solver::TimeOptimalOptions options;
-  options.segments = args.segments;
-  options.mesh = args.mesh == "uniform" ? solver::MeshPolicy::kUniform
-                                        : solver::MeshPolicy::kProfileAligned;
-  options.formulation = args.formulation == "full-state" ? solver::Formulation::kFullState
-                                                         : solver::Formulation::kCondensed;
+  solver::TimeOptimalOptions options = args.transcription.options();
   solver::TimeOptimalMotion motion(limits, options);
   solver::MotionOutput output;
   const solver::MotionResult result = motion.solve(input, &output);
@@ -140,7 +134,7 @@ int run(const MotionArgs& args) {
                           {"solve_ms", output.solve_ms},
                           {"iterations", output.iterations},
                           {"solves", output.solves},
-                          {"formulation", args.formulation},
+                          {"formulation", args.transcription.formulation},
                           {"segments", output.trajectory.segments()},
                           {"limiting_joint", chain.joint(profile.limiting_joint()).name},
                           {"limits_ok", limits_ok},
@@ -180,14 +174,7 @@ Command add_motion_command(CLI::App& app) {
                   "Jerk limits, deg/s^3 (m/s^3); default: none. Piecewise-linear accelerations, "
                   "condensed formulation only");
   sub->add_flag("--rad", args->radians, "Read --from, --to, --v0 and --jerk in rad (rad/s, rad/s^3)");
-  sub->add_option("--segments", args->segments, "Transcription segments")->capture_default_str();
-  sub->add_option("--mesh", args->mesh, "Knots: aligned (to the analytic profile) or uniform")
-      ->check(CLI::IsMember({"aligned", "uniform"}))
-      ->capture_default_str();
-  sub->add_option("--formulation", args->formulation,
-                  "Transcription variables: condensed (T and accelerations) or full-state")
-      ->check(CLI::IsMember({"condensed", "full-state"}))
-      ->capture_default_str();
+  add_transcription_flags(sub, &args->transcription);
   sub->add_option("--period", args->sample_period_s, "CSV sample period, s")->capture_default_str();
   sub->add_flag("--json", args->json,
                 "Print JSON: t_analytic_s, t_ipopt_s, solve_ms, limits_ok, limit details");
