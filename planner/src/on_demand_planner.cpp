@@ -209,6 +209,7 @@ void OnDemandPlanner::run() {
     s.wake.wait(lock, [&] { return s.stopping || !s.pending.empty(); });
     if (s.stopping) return;
     const StudyDirection direction = s.pending.front().direction;
+    const Eigen::Vector3d direction_d = s.pending.front().d;
     ++s.counters.solves_started;
     lock.unlock();
 
@@ -230,7 +231,7 @@ void OnDemandPlanner::run() {
       solved->analysis.model_name = analysis_.model_name;
       solved->analysis.model_sha256 = analysis_.model_sha256;
       solved->analysis.limits_sha256 = analysis_.limits_sha256;
-      solved->d = solver::travel_direction(direction.heading_deg * kDeg, direction.pitch_deg * kDeg);
+      solved->d = direction_d;
       solved->lookup.emplace(solved->analysis, chain_, study_.options());
     } catch (const Cancelled&) {
       return;  // stop() drops the waiters
