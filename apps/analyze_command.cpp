@@ -15,8 +15,8 @@
 #include "dockplan/planner/analysis_files.hpp"
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/study.hpp"
-#include "dockplan/solver/clearance.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "model_paths.hpp"
 
 namespace dockplan::apps {

@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "dockplan/solver/docking_pose.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
 #include "latency_stats.hpp"
 #include "model_paths.hpp"
 

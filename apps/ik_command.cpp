@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "dockplan/solver/clearance.hpp"
-#include "dockplan/solver/docking_pose.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
 #include "model_paths.hpp"
 
 namespace dockplan::apps {

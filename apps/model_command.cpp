@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
-#include "dockplan/solver/reach.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/reach.hpp"
 
 namespace dockplan::apps {
 namespace {

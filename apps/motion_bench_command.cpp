@@ -16,10 +16,10 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "dockplan/solver/interception.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
-#include "dockplan/solver/synchronized_profile.hpp"
-#include "dockplan/solver/time_optimal_motion.hpp"
+#include "dockplan/solver/motion/interception.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
+#include "dockplan/solver/motion/time_optimal_motion.hpp"
 #include "latency_stats.hpp"
 #include "model_paths.hpp"
 #include "transcription_flags.hpp"

@@ -14,10 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "dockplan/solver/joint_trajectory.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
-#include "dockplan/solver/synchronized_profile.hpp"
-#include "dockplan/solver/time_optimal_motion.hpp"
+#include "dockplan/solver/motion/joint_trajectory.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
+#include "dockplan/solver/motion/time_optimal_motion.hpp"
 #include "model_paths.hpp"
 #include "transcription_flags.hpp"
 

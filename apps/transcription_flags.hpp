@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "dockplan/solver/time_optimal_motion.hpp"
+#include "dockplan/solver/motion/time_optimal_motion.hpp"
 
 namespace dockplan::apps {
 

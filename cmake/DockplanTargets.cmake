@@ -5,14 +5,16 @@ function(dockplan_warnings target)
 endfunction()
 
 # dockplan_module(NAME [SOURCES ...] DEPENDS ... PRIVATE_DEPENDS ...): the library of one module,
-# with its public headers under <module>/include/dockplan/<module>/ and its sources: every
-# <module>/src/*.cpp, plus any generated SOURCES.
+# with its public headers under <module>/include/dockplan/<module>/[<area>/] and its sources:
+# every <module>/src/[<area>/]*.cpp, plus any generated SOURCES. Private headers are included from
+# <module>/src/ by their area-qualified path ("ik/docking_residual.hpp").
 function(dockplan_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
-  file(GLOB module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  file(GLOB_RECURSE module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
   add_library(dockplan_${name} ${module_sources} ${ARG_SOURCES})
   add_library(dockplan::${name} ALIAS dockplan_${name})
-  target_include_directories(dockplan_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(dockplan_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(dockplan_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
   dockplan_warnings(dockplan_${name})
 endfunction()

@@ -1,4 +1,4 @@
-# solver: kinematics, docking-pose IK, clearance, time-optimal joint motion, planar geometry.
+# solver: four areas (DESIGN.md "Architecture"): kinematics/, ik/, collision/, motion/.
 # Never includes a DDS header.
 dockplan_module(solver
   DEPENDS

@@ -12,7 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "dockplan/solver/clearance.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
 
 namespace {
 

@@ -7,9 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "dockplan/solver/kinematic_chain.hpp"
-#include "dockplan/solver/synchronized_profile.hpp"
-#include "dockplan/solver/time_optimal_motion.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
+#include "dockplan/solver/motion/time_optimal_motion.hpp"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/dockability_metric.hpp"
 #include "dockplan/planner/study.hpp"
-#include "dockplan/solver/clearance.hpp"
-#include "dockplan/solver/docking_pose.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
 
 namespace dockplan::planner {
 namespace {

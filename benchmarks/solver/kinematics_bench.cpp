@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "dockplan/planner/analysis_files.hpp"
-#include "dockplan/solver/joint_limits_yaml.hpp"
+#include "dockplan/solver/kinematics/joint_limits_yaml.hpp"
 
 namespace dockplan::planner {
 namespace {

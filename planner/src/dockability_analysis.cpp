@@ -13,7 +13,7 @@
 #include "dockplan/planner/approach_region.hpp"
 #include "dockplan/planner/dockability_metric.hpp"
 #include "dockplan/planner/optimal_approach_path.hpp"
-#include "dockplan/solver/docking_pose.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
 #include "parallel_for.hpp"
 
 namespace dockplan::planner {

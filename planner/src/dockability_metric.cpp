@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "dockplan/solver/synchronized_profile.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
 
 namespace dockplan::planner {
 namespace {

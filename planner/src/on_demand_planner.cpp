@@ -1,7 +1,7 @@
 // On-demand solving: a queue of directions, one solver thread, an LRU cache of solved ones.
 
 #include "dockplan/planner/on_demand_planner.hpp"
-#include "dockplan/solver/approach_geometry.hpp"
+#include "dockplan/solver/kinematics/approach_geometry.hpp"
 
 #include <algorithm>
 #include <atomic>

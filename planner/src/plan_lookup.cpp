@@ -1,7 +1,7 @@
 // Plan lookup: nearest analysed direction, its optimal paths, nominal pose, metric at an offset.
 
 #include "dockplan/planner/plan_lookup.hpp"
-#include "dockplan/solver/approach_geometry.hpp"
+#include "dockplan/solver/kinematics/approach_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

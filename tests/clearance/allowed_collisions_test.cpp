@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "clearance_fixture.hpp"
-#include "dockplan/solver/model_error.hpp"
+#include "dockplan/solver/kinematics/model_error.hpp"
 
 namespace dockplan::solver {
 namespace {

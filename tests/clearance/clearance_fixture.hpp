@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/clearance.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
 
 namespace dockplan::testing {
 

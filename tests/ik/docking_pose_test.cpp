@@ -8,8 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/clearance.hpp"
-#include "dockplan/solver/docking_pose.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
 #include "../solver/reference_arm.hpp"
 
 namespace dockplan::solver {

@@ -1,4 +1,4 @@
-#include "dockplan/solver/interception.hpp"
+#include "dockplan/solver/motion/interception.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -7,8 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/approach_geometry.hpp"
-#include "dockplan/solver/synchronized_profile.hpp"
+#include "dockplan/solver/kinematics/approach_geometry.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "motion_arm.hpp"
 
 namespace dockplan::solver {

@@ -4,8 +4,8 @@
 #include <random>
 #include <string>
 
-#include "dockplan/solver/kinematic_chain.hpp"
-#include "dockplan/solver/motion_input.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/motion/motion_input.hpp"
 
 namespace dockplan::testing {
 

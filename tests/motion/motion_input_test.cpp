@@ -1,4 +1,4 @@
-#include "dockplan/solver/motion_input.hpp"
+#include "dockplan/solver/motion/motion_input.hpp"
 
 #include <cmath>
 #include <limits>
@@ -7,8 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/synchronized_profile.hpp"
-#include "dockplan/solver/time_optimal_motion.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
+#include "dockplan/solver/motion/time_optimal_motion.hpp"
 #include "motion_arm.hpp"
 
 namespace dockplan::solver {

@@ -1,4 +1,4 @@
-#include "dockplan/solver/preparation_motion.hpp"
+#include "dockplan/solver/motion/preparation_motion.hpp"
 
 #include <fstream>
 #include <numbers>
@@ -6,8 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/model_error.hpp"
-#include "dockplan/solver/synchronized_profile.hpp"
+#include "dockplan/solver/kinematics/model_error.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "motion_arm.hpp"
 
 namespace dockplan::solver {

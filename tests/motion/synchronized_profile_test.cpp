@@ -1,11 +1,11 @@
-#include "dockplan/solver/synchronized_profile.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
 
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/joint_trajectory.hpp"
+#include "dockplan/solver/motion/joint_trajectory.hpp"
 #include "motion_arm.hpp"
 
 namespace dockplan::solver {

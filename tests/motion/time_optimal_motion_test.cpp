@@ -1,4 +1,4 @@
-#include "dockplan/solver/time_optimal_motion.hpp"
+#include "dockplan/solver/motion/time_optimal_motion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/synchronized_profile.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "motion_arm.hpp"
 
 namespace dockplan::solver {

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dockplan/planner/analysis_files.hpp"
-#include "dockplan/solver/docking_pose.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
 
 namespace dockplan::planner {
 namespace {

@@ -6,7 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/approach_geometry.hpp"
+#include "dockplan/solver/kinematics/approach_geometry.hpp"
 #include "reference_arm.hpp"
 
 namespace dockplan::solver {

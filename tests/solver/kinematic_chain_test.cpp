@@ -8,8 +8,8 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/kinematic_chain.hpp"
-#include "dockplan/solver/reach.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/reach.hpp"
 #include "reference_arm.hpp"
 
 namespace dockplan::solver {

@@ -4,7 +4,7 @@
 #include <random>
 #include <string>
 
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::testing {
 

@@ -7,8 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dockplan/solver/kinematic_chain.hpp"
-#include "dockplan/solver/model_error.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/model_error.hpp"
 #include "reference_arm.hpp"
 
 namespace dockplan::solver {

@@ -10,7 +10,7 @@
 #include "dockplan/planner/approach_region.hpp"
 #include "dockplan/planner/optimal_approach_path.hpp"
 #include "dockplan/planner/plan_lookup.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::testing {
 

@@ -8,8 +8,8 @@
 
 #include "dockplan/planner/analysis.hpp"
 #include "dockplan/planner/study.hpp"
-#include "dockplan/solver/clearance.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::planner {
 

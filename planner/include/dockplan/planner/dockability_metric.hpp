@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "dockplan/planner/study.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::planner {
 

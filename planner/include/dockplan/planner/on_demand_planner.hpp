@@ -14,8 +14,8 @@
 #include "dockplan/planner/analysis.hpp"
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/plan_lookup.hpp"
-#include "dockplan/solver/clearance.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::planner {
 

@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "dockplan/planner/analysis.hpp"
-#include "dockplan/solver/kinematic_chain.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::planner {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "dockplan/solver/docking_pose.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
 
 namespace dockplan::planner {
 

@@ -1,0 +1,110 @@
+#include "ik/docking_residual.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dockplan::solver::internal {
+namespace {
+
+// [v]×: the matrix of v × (.)
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+// Shared part of both forms: FK, Jacobian, the position rows and their derivative.
+struct Evaluated {
+  TipPose<double> pose;
+  Jacobian Jg;
+};
+
+Evaluated evaluate(const KinematicChain& chain, const DockingTarget& target, const double* x,
+                   double* r, double* J, int rows) {
+  const int n = chain.dof();
+  Evaluated e;
+  chain.pose_and_jacobian(x, &e.pose, &e.Jg);
+  Eigen::Map<Eigen::Vector3d>{r} = e.pose.p_RT - (target.p_DP + x[n] * target.d);
+  if (J != nullptr) {
+    Eigen::Map<Eigen::MatrixXd> jac(J, rows, n + 1);
+    jac.topLeftCorner(3, n) = e.Jg.topRows<3>();
+    jac.col(n).head<3>() = -target.d;
+    jac.col(n).tail(rows - 3).setZero();
+  }
+  return e;
+}
+
+}  // namespace
+
+void docking_ls_residual(const KinematicChain& chain, const DockingTarget& target, const double* x,
+                         double* r, double* J) {
+  const int n = chain.dof();
+  const int rows = ls_rows(target.mode);
+  const Evaluated e = evaluate(chain, target, x, r, J, rows);
+  const Eigen::Matrix3d& X = e.pose.R_RT;
+  // d x_k / dq_i = ω_i × x_k = -[x_k]× ω_i
+  const int axes = target.mode == OrientationMode::kFull ? 3 : 1;
+  for (int k = 0; k < axes; ++k) {
+    const Eigen::Vector3d goal = target.mode == OrientationMode::kFull
+                                     ? Eigen::Vector3d(target.R_DG.col(k))
+                                     : Eigen::Vector3d(-target.d);
+    Eigen::Map<Eigen::Vector3d>{r + 3 + 3 * k} = X.col(k) - goal;
+    if (J != nullptr) {
+      Eigen::Map<Eigen::MatrixXd> jac(J, rows, n + 1);
+      jac.block(3 + 3 * k, 0, 3, n) = -skew(X.col(k)) * e.Jg.bottomRows<3>();
+    }
+  }
+}
+
+void docking_constraints(const KinematicChain& chain, const DockingTarget& target, const double* x,
+                         double* g, double* J) {
+  const int n = chain.dof();
+  const int rows = constraint_rows(target.mode);
+  const Evaluated e = evaluate(chain, target, x, g, J, rows);
+  const Eigen::Matrix3d& X = e.pose.R_RT;
+  const Eigen::Matrix3d& G = target.R_DG;
+  if (target.mode == OrientationMode::kFull) {
+    Eigen::Map<Eigen::Vector3d>{g + 3} =
+        0.5 * (G.col(0).cross(X.col(0)) + G.col(1).cross(X.col(1)) + G.col(2).cross(X.col(2)));
+    if (J != nullptr) {
+      // d/dq_i ½ Σ g_k × (ω_i × x_k) = ½ (tr(Gᵀ X) I - X Gᵀ) ω_i
+      const Eigen::Matrix3d M =
+          0.5 * ((G.transpose() * X).trace() * Eigen::Matrix3d::Identity() - X * G.transpose());
+      Eigen::Map<Eigen::MatrixXd>(J, rows, n + 1).block(3, 0, 3, n) = M * e.Jg.bottomRows<3>();
+    }
+    return;
+  }
+  const Eigen::Vector3d x0 = X.col(0);
+  g[3] = x0.dot(target.h);
+  g[4] = x0.dot(target.w);
+  if (J != nullptr) {
+    // d(x·h)/dq_i = h·(ω_i × x) = (x × h)·ω_i
+    Eigen::Map<Eigen::MatrixXd> jac(J, rows, n + 1);
+    jac.block(3, 0, 1, n) = x0.cross(target.h).transpose() * e.Jg.bottomRows<3>();
+    jac.block(4, 0, 1, n) = x0.cross(target.w).transpose() * e.Jg.bottomRows<3>();
+  }
+}
+
+double nearest_s(const KinematicChain& chain, const DockingTarget& target, const double* q) {
+  return target.d.dot(chain.tip_pose(q).p_RT - target.p_DP);
+}
+
+double docking_error(const KinematicChain& chain, const DockingTarget& target, const double* q,
+                     double* s) {
+  const TipPose<double> pose = chain.tip_pose(q);
+  *s = target.d.dot(pose.p_RT - target.p_DP);
+  const double position = (pose.p_RT - target.p_DP - *s * target.d).norm();
+  double angle = 0.0;
+  if (target.mode == OrientationMode::kFull) {
+    const Eigen::Matrix3d E = target.R_DG.transpose() * pose.R_RT;
+    // atan2 form: accurate near zero, where acos((tr - 1) / 2) loses half the digits.
+    const Eigen::Vector3d v(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
+    angle = std::atan2(0.5 * v.norm(), 0.5 * (E.trace() - 1.0));
+  } else {
+    const Eigen::Vector3d x0 = pose.R_RT.col(0);
+    angle = std::atan2(x0.cross(-target.d).norm(), x0.dot(-target.d));
+  }
+  return std::hypot(position, angle);
+}
+
+}  // namespace dockplan::solver::internal
