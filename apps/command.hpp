@@ -23,5 +23,8 @@ Command add_motion_bench_command(CLI::App& app);
 Command add_analyze_command(CLI::App& app);
 Command add_ik_command(CLI::App& app);
 Command add_ik_bench_command(CLI::App& app);
+Command add_command_command(CLI::App& app);
+Command add_servo_bench_command(CLI::App& app);
+Command add_vehicle_command(CLI::App& app);
 
 }  // namespace dockplan::apps

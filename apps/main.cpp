@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
       dockplan::apps::add_analyze_command(app),
       dockplan::apps::add_ik_command(app),
       dockplan::apps::add_ik_bench_command(app),
+      dockplan::apps::add_command_command(app),
+      dockplan::apps::add_servo_bench_command(app),
+      dockplan::apps::add_vehicle_command(app),
   };
 
   try {

@@ -21,12 +21,14 @@
 #include "dockplan/planner/analysis.hpp"
 #include "dockplan/planner/analysis_cache.hpp"
 #include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/planner/docking/docking_controller.hpp"
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/on_demand_planner.hpp"
 #include "dockplan/planner/plan_lookup.hpp"
 #include "dockplan/planner/study.hpp"
 #include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/transport/docking_node.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
 #include "model_paths.hpp"
@@ -43,6 +45,12 @@ struct ServeArgs {
   double on_demand_bound_deg = 20.0;
   int on_demand_cache = 16;
   bool fixed_reply = false;
+  bool no_controller = false;
+  double rate_hz = 100.0;
+  double status_rate_hz = 10.0;
+  double state_timeout_s = 0.5;
+  double joint_state_timeout_s = 0.25;
+  int realtime_priority = 0;
   DdsFlags dds;
 };
 
@@ -134,9 +142,21 @@ int serve(const ServeArgs& args) {
   on_demand_options.bound_rad = args.on_demand_bound_deg * std::numbers::pi / 180.0;
   on_demand_options.cache_directions = args.on_demand_cache;
   on_demand_options.log = progress;
-  // On-demand solves check collisions as the study did: the arm's collision model is needed.
+  const bool controller_on = !args.no_controller && !args.fixed_reply;
+  transport::DockingNodeOptions node_options;
+  node_options.rate_hz = args.rate_hz;
+  node_options.status_rate_hz = args.status_rate_hz;
+  node_options.realtime_priority = args.realtime_priority;
+  transport::Validate(node_options);
+  planner::docking::ControllerOptions controller_options;
+  controller_options.rate_hz = args.rate_hz;
+  controller_options.state_timeout_s = args.state_timeout_s;
+  controller_options.joint_state_timeout_s = args.joint_state_timeout_s;
+  // On-demand solves and the preparation motion check collisions as the study did: the arm's
+  // collision model is needed.
   std::optional<solver::ClearanceModel> clearance;
-  if (analysis.study.collision_checking && on_demand_options.bound_rad > 0.0 && !args.fixed_reply) {
+  if (analysis.study.collision_checking && !args.fixed_reply &&
+      (on_demand_options.bound_rad > 0.0 || controller_on)) {
     clearance = solver::ClearanceModel::Load(chain, args.model, solver::ClearanceModel::default_srdf(args.model));
   }
 
@@ -160,6 +180,20 @@ int serve(const ServeArgs& args) {
         participant, std::make_unique<planner::OnDemandPlanner>(analysis, chain, clearance ? &*clearance : nullptr,
                                                                 lookup_options, on_demand_options));
   }
+  std::unique_ptr<planner::docking::DockingController> controller;
+  std::unique_ptr<transport::DockingNode> node;
+  if (controller_on) {
+    controller = std::make_unique<planner::docking::DockingController>(
+        chain, analysis, clearance ? &*clearance : nullptr, controller_options);
+    node = std::make_unique<transport::DockingNode>(participant, *controller, node_options,
+                                                    analysis.model_sha256, &server->status_writer(),
+                                                    [](const std::string& line) { progress(line); });
+    std::fprintf(stderr,
+                 "dockplan serve: docking controller at %g Hz (status %g Hz, state timeout %g s, "
+                 "joint-state timeout %g s); `dockplan command start --heading DEG --pitch DEG` "
+                 "starts a docking\n",
+                 args.rate_hz, args.status_rate_hz, args.state_timeout_s, args.joint_state_timeout_s);
+  }
   std::fprintf(stderr,
                "dockplan serve: serving %zu directions of study '%s' (model %s) on %s%s; on-demand "
                "solving %s; SIGINT/SIGTERM stops\n",
@@ -171,6 +205,8 @@ int serve(const ServeArgs& args) {
   int signal_number = 0;
   sigwait(&signals, &signal_number);
   const std::uint64_t served = server ? server->service().served() : fixed->served();
+  node.reset();  // the tick stops before the controller and the status writer go
+  controller.reset();
   server.reset();
   fixed.reset();
   std::fprintf(stderr, "dockplan serve: %s: stopped after %llu requests\n",
@@ -203,6 +239,22 @@ Command add_serve_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--fixed-reply", args->fixed_reply,
                 "benchmark baseline: answer every request with one precomputed reply");
+  sub->add_flag("--no-controller", args->no_controller,
+                "plans only: no docking controller (no setpoints, no command service)");
+  sub->add_option("--rate", args->rate_hz, "controller rate: joint setpoints per second, Hz (1-2000)")
+      ->capture_default_str();
+  sub->add_option("--status-rate", args->status_rate_hz,
+                  "docking status publications per second besides phase changes, Hz (0: changes only)")
+      ->capture_default_str();
+  sub->add_option("--state-timeout", args->state_timeout_s,
+                  "an AuvState older than this is stale (FALLBACK while docking), s")
+      ->capture_default_str();
+  sub->add_option("--joint-state-timeout", args->joint_state_timeout_s,
+                  "joint states older than this are stale (FALLBACK while docking), s")
+      ->capture_default_str();
+  sub->add_option("--realtime-priority", args->realtime_priority,
+                  "SCHED_FIFO priority of the controller's tick thread, 1-99 (0: default scheduler)")
+      ->capture_default_str();
   add_dds_flags(sub, &args->dds);
   return {sub, [args]() { return serve(*args); }};
 }

@@ -16,3 +16,11 @@ dockplan_test(serve_process_test
   LABELS dds)
 target_compile_definitions(serve_process_test PRIVATE DOCKPLAN_EXECUTABLE="$<TARGET_FILE:dockplan>")
 add_dependencies(serve_process_test dockplan)
+
+# The docking controller over DDS: spawns `dockplan serve` and `dockplan vehicle`.
+dockplan_test(docking_process_test
+  SOURCES docking_process_test.cpp
+  DEPENDS dockplan::transport
+  LABELS dds)
+target_compile_definitions(docking_process_test PRIVATE DOCKPLAN_EXECUTABLE="$<TARGET_FILE:dockplan>")
+add_dependencies(docking_process_test dockplan)

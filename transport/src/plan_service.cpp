@@ -3,21 +3,9 @@
 #include <chrono>
 
 #include "dockplan/transport/plan_conversions.hpp"
+#include "dockplan/transport/stamp.hpp"
 
 namespace dockplan::transport {
-namespace {
-
-builtin_interfaces::msg::Time now_stamp() {
-  const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
-  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(since_epoch);
-  builtin_interfaces::msg::Time stamp;
-  stamp.sec(static_cast<int32_t>(seconds.count()));
-  stamp.nanosec(static_cast<uint32_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch - seconds).count()));
-  return stamp;
-}
-
-}  // namespace
 
 void PlanService::set_internal_error(msg::PlanReply& reply, const std::string& message) {
   reply.status(msg::PlanReply_Constants::INTERNAL_ERROR);
@@ -94,7 +82,7 @@ PlanServer::~PlanServer() {
 
 bool PlanServer::publish_status(std::uint8_t phase, const std::string& reason) {
   msg::DockingStatus status;
-  status.stamp(now_stamp());
+  status.stamp(ToStamp(WallClockSeconds()));
   status.phase(phase);
   status.reason(reason);
   status.model_sha256(lookup_.analysis().model_sha256);

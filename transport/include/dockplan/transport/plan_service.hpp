@@ -48,6 +48,9 @@ class PlanServer {
 
   /// Publishes a docking status (phase: msg::DockingStatus_Constants) with this reason.
   bool publish_status(std::uint8_t phase, const std::string& reason);
+  /// The status writer, for the docking controller's node to publish on: one writer of the
+  /// topic per process, so a late joiner gets exactly one current status.
+  Writer<msg::DockingStatusPubSubType>& status_writer() { return status_; }
 
   const ServiceServer<PlanService>& service() const { return server_; }
   /// The on-demand planner, or null when answering from a lookup alone.
