@@ -30,6 +30,9 @@ endif()
 
 if(DOCKPLAN_BUILD_TESTS)
   find_package(GTest REQUIRED)
+  # Debian's librapidcheck-dev ships a CMake config (targets rapidcheck, rapidcheck_gtest) but no
+  # version file: property tests of the docking controller.
+  find_package(rapidcheck REQUIRED CONFIG)
 endif()
 if(DOCKPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

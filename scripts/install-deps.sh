@@ -9,7 +9,7 @@ PACKAGES=(
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev liborocos-kdl-dev
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev librapidcheck-dev
   iproute2 util-linux
 )
 

@@ -5,5 +5,6 @@ dockplan_test(motion_test
     interception_test.cpp
     motion_input_test.cpp
     preparation_motion_test.cpp
+    online_step_test.cpp
   DEPENDS dockplan::solver
   LABELS motion)

@@ -1,0 +1,267 @@
+#pragma once
+// The docking controller (issue 9, items 3 and 5): the one class the DDS node drives. Listener
+// threads offer vehicle and joint states, the command service starts, aborts and resets, and the
+// control thread ticks once per cycle: stale checks → estimate and predict → preparation
+// trajectory, or warm docking-pose IK on the predicted path → online limit step → setpoint.
+// No DDS type appears here; the caller's clock is passed in (simulated or real, seconds).
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dockplan/planner/analysis.hpp"
+#include "dockplan/planner/docking/docking_phase.hpp"
+#include "dockplan/planner/docking/path_prediction.hpp"
+#include "dockplan/planner/docking/vehicle_estimator.hpp"
+#include "dockplan/planner/docking/vehicle_state.hpp"
+#include "dockplan/planner/plan_lookup.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/ik/docking_pose.hpp"
+#include "dockplan/solver/kinematics/approach_geometry.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/motion/joint_trajectory.hpp"
+#include "dockplan/solver/motion/online_step.hpp"
+#include "dockplan/solver/motion/preparation_motion.hpp"
+
+namespace dockplan::planner::docking {
+
+/// Settings of DockingController; defaults in brackets, units in the names.
+struct ControllerOptions {
+  /// Control rate, Hz [100]: the nominal tick period 1/rate_hz of the online step.
+  double rate_hz = 100.0;
+  /// A vehicle state older than this (now − stamp of the newest accepted sample) is stale, s
+  /// [0.5]. A 1 Hz acoustic source alone needs more than its period plus its latency.
+  double state_timeout_s = 0.5;
+  /// Joint states older than this (now − stamp) are stale, s [0.25].
+  double joint_state_timeout_s = 0.25;
+  /// Largest plausible vehicle speed; faster samples are rejected, m/s [3].
+  double max_speed_mps = 3.0;
+  /// Grasping may start once the vehicle's grasp point is within this along-path distance of the
+  /// docking pose's grasp point, m [0.05].
+  double capture_range_m = 0.05;
+  /// ... and the tracking error is below this, m [0.02] ...
+  double capture_tolerance_m = 0.02;
+  /// ... continuously for this long, s [0.1].
+  double capture_dwell_s = 0.1;
+  /// Time the gripper takes to close: DOCKING → DOCKED after it, s [0.5].
+  double grasp_time_s = 0.5;
+  /// FALLBACK when the tracking error exceeds this, m [0: the study's safety distance d_th].
+  double tracking_error_bound_m = 0.0;
+  /// The tracking-error bound applies only after this long in SERVOING, s [2]: entering SERVOING
+  /// the arm is at the nominal pose, not yet on the vehicle's predicted path.
+  double tracking_error_grace_s = 2.0;
+  /// FALLBACK when the estimated lateral speed exceeds (1 − margin)·m(P) of the current path
+  /// [0.1]. m(P) is the acceleration-aware metric (see DockingController).
+  double lateral_speed_margin = 0.1;
+  /// Upper bound of the predicted time to capture, s [10].
+  double max_capture_time_s = 10.0;
+  /// Consecutive ticks without a docking pose on the predicted path before FALLBACK [10]
+  /// (the arm keeps its last target meanwhile).
+  int ik_failure_ticks = 10;
+  /// Weight of a new IK target's rate in the filtered target velocity fed to the online step
+  /// [0.2]: the rate of successive IK solutions is noisy, its mean is the drift.
+  double target_velocity_smoothing = 0.2;
+  /// START is refused for a direction farther than this from every analysed one, rad [5°].
+  double max_direction_error_rad = 0.0872664626;
+  /// The optimal approach path whose nominal docking pose PREPARATION moves to [kInscribed].
+  NominalPath nominal = NominalPath::kInscribed;
+  /// The Kalman filter of the vehicle state.
+  EstimatorOptions estimator;
+  /// The preparation motion (used when a clearance model is given).
+  solver::PreparationOptions preparation;
+};
+
+/// The arm's measured joint state, chain order. qd may be empty (not measured).
+struct JointStateSample {
+  double stamp_s = 0.0;  ///< s, caller's clock
+  solver::JointVector q;   ///< rad (m)
+  solver::JointVector qd;  ///< rad/s (m/s)
+};
+
+/// One joint setpoint: the commanded state, within every limit, never NaN.
+struct Setpoint {
+  std::uint64_t seq = 0;  ///< strictly increasing
+  double stamp_s = 0.0;   ///< the tick's now_s
+  solver::JointVector q, qd, qdd;
+};
+
+/// The answer to a command: accepted or refused ("refused: START while SERVOING"), and the phase
+/// after it.
+struct CommandOutcome {
+  bool accepted = false;
+  std::string message;
+  Phase phase = Phase::kIdle;
+};
+
+/// What an operator sees (DockingStatus).
+struct StatusSnapshot {
+  Phase phase = Phase::kIdle;
+  std::string reason;  ///< why this phase was entered, with the numbers that decided it
+  double tracking_error_m = 0.0;  ///< TCP to predicted grasp point, m (0 when not tracking)
+  bool in_guaranteed_region = false;  ///< the vehicle's current path is in Q
+  double lateral_speed_mps = 0.0;     ///< estimated lateral speed in the projection plane, m/s
+  double metric_mps = 0.0;            ///< m(P) at the current path, m/s
+  double time_to_capture_s = 0.0;     ///< predicted, s
+  double distance_to_grasp_m = 0.0;   ///< along-path distance still to go, m
+  std::uint64_t rejected_samples = 0;  ///< vehicle states refused by the intake
+  std::uint64_t gated_samples = 0;     ///< accepted states the filter's gate skipped as outliers
+  std::string last_rejection;          ///< the latest intake message ("" when none)
+  std::uint64_t changes = 0;           ///< increments at every phase change
+  std::uint64_t ticks = 0;
+};
+
+/// What one tick did.
+struct TickResult {
+  bool wrote_setpoint = false;  ///< false only before the first START
+  Phase phase = Phase::kIdle;   ///< after the tick
+  bool phase_changed = false;   ///< this tick (or a command since the last) changed the phase
+  solver::OnlineResult step = solver::OnlineResult::kWorking;
+};
+
+/// The docking controller. The lateral-speed check compares the filter's lateral speed
+/// |(u̇, v̇)| with m(P) of the vehicle's current grid path under the arm's acceleration limits:
+/// when the analysis's study is not acceleration_aware, the constructor re-scores its poses
+/// with rest-to-rest transfer times (evaluate_direction), so Q, the optimal paths and the
+/// nominal poses are those that hold on the real arm (DESIGN.md "Dockability metric").
+class DockingController {
+ public:
+  /// chain, analysis and clearance (may be null: no collision checking, the preparation motion is
+  /// the analytic synchronized profile) must outlive the controller. Throws std::invalid_argument
+  /// naming the option and the value for bad options, or when the analysis is for another chain.
+  DockingController(const solver::KinematicChain& chain, const Analysis& analysis,
+                    const solver::ClearanceModel* clearance, const ControllerOptions& options);
+  ~DockingController();
+  DockingController(const DockingController&) = delete;
+  DockingController& operator=(const DockingController&) = delete;
+
+  /// Thread-safe (DDS listener threads): validates and queues the sample for the next tick.
+  IntakeResult offer_vehicle_state(const VehicleStateSample& sample, double receive_time_s);
+  /// Thread-safe: false (and ignored) for a wrong size, a NaN, or a stamp not after the last.
+  bool offer_joint_state(const JointStateSample& sample, double receive_time_s);
+
+  /// Thread-safe commands. start() refuses when busy (by the phase table), when no joint state
+  /// has arrived, when the previous preparation solve still runs, or for a direction the analysis
+  /// does not cover or whose Q is empty; else it starts the preparation solve on a worker thread.
+  CommandOutcome start(const solver::ApproachDirection& direction, double now_s);
+  CommandOutcome abort(double now_s);
+  CommandOutcome reset(double now_s);
+  CommandOutcome shutdown(double now_s);
+
+  /// The control thread: exactly one caller, once per tick. Never throws; allocation-free after
+  /// the first tick of a run; takes only locks held for copies. Writes a valid setpoint into *out
+  /// once started (a hold when nothing else), and none before the first START.
+  TickResult tick(double now_s, Setpoint* out);
+
+  /// Thread-safe.
+  StatusSnapshot status() const;
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
+  /// The analysis the controller runs on (acceleration-aware, see the class comment).
+  const Analysis& analysis() const { return analysis_; }
+  const solver::OnlineStep& online_step() const { return step_; }
+  const ControllerOptions& options() const { return options_; }
+
+ private:
+  struct RunSetup;        // what START hands to the tick
+  struct PendingSample;   // an accepted vehicle state waiting for the tick
+  struct Preparation;     // the worker's result
+  enum class FallbackStage { kHolding, kRetreating };
+
+  CommandOutcome command(PhaseEvent event, double now_s);
+  CommandOutcome refuse(std::string message);
+  void run_preparation(solver::JointVector q_start, solver::JointVector q_nominal);
+  TickResult tick_impl(double now_s, Setpoint* out);
+  void enter_phase(Phase phase, double now_s);
+  void drain_inputs();
+  // The condition each phase's tick detected, if any.
+  std::optional<PhaseEvent> tick_preparation(double now_s, double dt);
+  std::optional<PhaseEvent> tick_servoing(Phase phase, double now_s, double dt);
+  void tick_fallback(double dt);
+  void step_toward(const solver::JointVector& q, const solver::JointVector& qd, double dt);
+  void hold(double dt);
+  void apply_event(std::optional<PhaseEvent> event, std::uint64_t command_epoch_seen);
+  void set_detail(const char* pattern, double a, double b, double c);
+  void publish_status();
+
+  const solver::KinematicChain& chain_;
+  const solver::ClearanceModel* clearance_;
+  ControllerOptions options_;
+  Analysis analysis_;
+  PlanLookup lookup_;
+  solver::DockingPoseSolver poses_;
+  solver::MotionLimits limits_;
+  solver::OnlineStep step_;
+  std::vector<std::string> joint_names_;
+  Eigen::Vector3d p_DR_;
+  double dt_nominal_;
+  double tracking_bound_m_;
+
+  // Listener side: the intake, and the hand-off of accepted samples and joint states.
+  mutable std::mutex intake_mutex_;
+  StateIntake intake_;
+  std::string last_rejection_;
+  mutable std::mutex handoff_mutex_;
+  std::unique_ptr<PendingSample[]> pending_;
+  int pending_count_ = 0;
+  std::uint64_t pending_dropped_ = 0;
+  double newest_state_stamp_ = -1e300;
+  JointStateSample joint_state_;
+  bool has_joint_state_ = false;
+  solver::JointVector shared_commanded_q_;
+  bool shared_started_ = false;
+
+  // Commands: the authoritative phase and what START hands to the tick.
+  mutable std::mutex command_mutex_;
+  Phase phase_ = Phase::kIdle;
+  const char* reason_ = "";
+  std::array<char, 160> detail_{};
+  std::uint64_t changes_ = 0;
+  std::uint64_t command_epoch_ = 0;
+  std::unique_ptr<RunSetup> setup_;
+
+  // The preparation worker.
+  std::thread worker_;
+  std::atomic<bool> worker_busy_{false};
+  std::atomic<bool> preparation_ready_{false};
+  std::unique_ptr<Preparation> preparation_;
+
+  // Tick thread only.
+  std::unique_ptr<RunSetup> run_;
+  std::uint64_t seen_epoch_ = 0;
+  Phase tick_phase_ = Phase::kIdle;
+  bool started_ = false;
+  std::uint64_t seq_ = 0;
+  double last_now_ = 0.0;
+  solver::JointVector cmd_q_, cmd_qd_, cmd_qdd_;
+  solver::OnlineOutput step_out_;
+  solver::OnlineResult last_step_ = solver::OnlineResult::kWorking;
+  VehicleEstimator estimator_;
+  std::unique_ptr<PendingSample[]> drained_;
+  int drained_count_ = 0;
+  JointStateSample joint_copy_;
+  bool joint_copy_valid_ = false;
+  // run state
+  bool preparation_picked_ = false;
+  double preparation_t0_ = 0.0;
+  double phase_t0_ = 0.0;
+  solver::JointVector target_q_, target_qd_;
+  double target_s_ = 0.0;
+  int ik_failures_ = 0;
+  double capture_held_s_ = 0.0;
+  FallbackStage fallback_stage_ = FallbackStage::kHolding;
+  PathPrediction prediction_;
+  double tracking_error_m_ = 0.0;
+  bool tracking_ = false;
+  std::array<char, 160> pending_detail_{};  // the numbers behind this tick's event
+
+  // Status for status(): written by the tick under status_mutex_.
+  mutable std::mutex status_mutex_;
+  StatusSnapshot status_numbers_;
+};
+
+}  // namespace dockplan::planner::docking

@@ -1,0 +1,656 @@
+#include "dockplan/planner/docking/docking_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "dockplan/planner/dockability_analysis.hpp"
+#include "dockplan/solver/motion/synchronized_profile.hpp"
+
+namespace dockplan::planner::docking {
+
+namespace {
+
+constexpr int kPendingCapacity = 64;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+std::string format(const char* pattern, auto... values) {
+  char buffer[320];
+  std::snprintf(buffer, sizeof buffer, pattern, values...);
+  return buffer;
+}
+
+void require(bool ok, const char* field, double value, const char* rule) {
+  if (!ok) throw std::invalid_argument(format("ControllerOptions::%s = %g: %s", field, value, rule));
+}
+
+void validate(const ControllerOptions& o) {
+  const auto positive = [](double v, const char* f) {
+    require(std::isfinite(v) && v > 0.0, f, v, "must be finite and > 0");
+  };
+  const auto non_negative = [](double v, const char* f) {
+    require(std::isfinite(v) && v >= 0.0, f, v, "must be finite and >= 0");
+  };
+  positive(o.rate_hz, "rate_hz");
+  positive(o.state_timeout_s, "state_timeout_s");
+  positive(o.joint_state_timeout_s, "joint_state_timeout_s");
+  positive(o.max_speed_mps, "max_speed_mps");
+  positive(o.capture_range_m, "capture_range_m");
+  positive(o.capture_tolerance_m, "capture_tolerance_m");
+  non_negative(o.capture_dwell_s, "capture_dwell_s");
+  non_negative(o.grasp_time_s, "grasp_time_s");
+  non_negative(o.tracking_error_bound_m, "tracking_error_bound_m");
+  non_negative(o.tracking_error_grace_s, "tracking_error_grace_s");
+  require(std::isfinite(o.lateral_speed_margin) && o.lateral_speed_margin >= 0.0 &&
+              o.lateral_speed_margin < 1.0,
+          "lateral_speed_margin", o.lateral_speed_margin, "must be in [0, 1)");
+  positive(o.max_capture_time_s, "max_capture_time_s");
+  require(o.ik_failure_ticks >= 1, "ik_failure_ticks", o.ik_failure_ticks, "must be >= 1");
+  require(std::isfinite(o.target_velocity_smoothing) && o.target_velocity_smoothing > 0.0 &&
+              o.target_velocity_smoothing <= 1.0,
+          "target_velocity_smoothing", o.target_velocity_smoothing, "must be in (0, 1]");
+  positive(o.max_direction_error_rad, "max_direction_error_rad");
+}
+
+// The analysis with the metric that holds on the real arm (see DockingController).
+Analysis acceleration_aware(const Analysis& analysis, const solver::KinematicChain& chain) {
+  if (static_cast<int>(analysis.joint_names.size()) != chain.dof()) {
+    throw std::invalid_argument(format("analysis has %d joints, the chain %d",
+                                       static_cast<int>(analysis.joint_names.size()), chain.dof()));
+  }
+  Analysis out = analysis;
+  if (out.study.acceleration_aware) return out;
+  out.study.acceleration_aware = true;
+  for (DirectionAnalysis& direction : out.directions) evaluate_direction(out.study, chain, &direction);
+  return out;
+}
+
+PlanLookupOptions lookup_options(const ControllerOptions& o) {
+  PlanLookupOptions l;
+  l.max_direction_error_rad = o.max_direction_error_rad;
+  return l;
+}
+
+solver::DockingPoseOptions pose_options(const Study& study) {
+  solver::DockingPoseOptions p;
+  p.mode = study.mode;
+  p.roll_rad = study.vehicle_roll_rad;
+  p.clearance_m = study.clearance_m;
+  p.report_clearance = false;  // the fast yes/no check only: the tick has microseconds
+  p.seeds = 0;
+  p.max_iterations = 20;
+  return p;
+}
+
+bool finite_joints(const solver::JointVector& v, int n) { return v.size() == n && v.allFinite(); }
+
+}  // namespace
+
+struct DockingController::RunSetup {
+  std::optional<solver::ApproachDirection> direction;
+  int direction_index = -1;
+  solver::JointVector q_nominal;
+  double s_nominal_m = 0.0;
+};
+
+struct DockingController::PendingSample {
+  VehicleStateSample sample;
+  double receive_time_s = 0.0;
+};
+
+struct DockingController::Preparation {
+  bool ok = false;
+  std::string message;
+  solver::JointTrajectory trajectory;
+};
+
+DockingController::DockingController(const solver::KinematicChain& chain, const Analysis& analysis,
+                                     const solver::ClearanceModel* clearance,
+                                     const ControllerOptions& options)
+    : chain_(chain),
+      clearance_(clearance),
+      options_((validate(options), options)),
+      analysis_(acceleration_aware(analysis, chain)),
+      lookup_(analysis_, chain, lookup_options(options)),
+      poses_(chain, clearance, pose_options(analysis_.study)),
+      limits_(solver::MotionLimits::FromChain(chain)),
+      step_(limits_, 1.0 / options.rate_hz),
+      joint_names_(analysis_.joint_names),
+      p_DR_(chain.X_R_fixed(analysis_.study.reference_link).translation()),
+      dt_nominal_(1.0 / options.rate_hz),
+      tracking_bound_m_(options.tracking_error_bound_m > 0.0 ? options.tracking_error_bound_m
+                                                              : analysis_.study.d_th_m),
+      intake_([&] {
+        IntakeOptions i;
+        i.max_speed_mps = options.max_speed_mps;
+        return i;
+      }()),
+      pending_(new PendingSample[kPendingCapacity]),
+      setup_(std::make_unique<RunSetup>()),
+      preparation_(std::make_unique<Preparation>()),
+      run_(std::make_unique<RunSetup>()),
+      estimator_(options.estimator),
+      drained_(new PendingSample[kPendingCapacity]) {
+  const int n = chain.dof();
+  for (int k = 0; k < kPendingCapacity; ++k) {
+    pending_[k].sample.source.reserve(64);
+    drained_[k].sample.source.reserve(64);
+  }
+  cmd_q_ = cmd_qd_ = cmd_qdd_ = solver::JointVector::Zero(n);
+  target_q_ = target_qd_ = solver::JointVector::Zero(n);
+  shared_commanded_q_ = solver::JointVector::Zero(n);
+  reason_ = "not started";
+}
+
+DockingController::~DockingController() {
+  if (worker_.joinable()) worker_.join();
+}
+
+// ---- listener side ----------------------------------------------------------------------------
+
+IntakeResult DockingController::offer_vehicle_state(const VehicleStateSample& sample,
+                                                    double receive_time_s) {
+  VehicleStateSample checked = sample;
+  IntakeResult result;
+  {
+    const std::lock_guard lock(intake_mutex_);
+    result = intake_.check(&checked);
+    if (!result.accepted()) {
+      last_rejection_ = result.message;
+      return result;
+    }
+  }
+  const std::lock_guard lock(handoff_mutex_);
+  if (pending_count_ == kPendingCapacity) {
+    // The tick is not draining: keep the newest, drop the oldest.
+    std::move(pending_.get() + 1, pending_.get() + kPendingCapacity, pending_.get());
+    --pending_count_;
+    ++pending_dropped_;
+  }
+  pending_[pending_count_].sample = checked;
+  pending_[pending_count_].receive_time_s = receive_time_s;
+  ++pending_count_;
+  newest_state_stamp_ = std::max(newest_state_stamp_, checked.stamp_s);
+  return result;
+}
+
+bool DockingController::offer_joint_state(const JointStateSample& sample, double receive_time_s) {
+  (void)receive_time_s;
+  const int n = chain_.dof();
+  if (!std::isfinite(sample.stamp_s) || !finite_joints(sample.q, n)) return false;
+  if (sample.qd.size() != 0 && !finite_joints(sample.qd, n)) return false;
+  const std::lock_guard lock(handoff_mutex_);
+  if (has_joint_state_ && !(sample.stamp_s > joint_state_.stamp_s)) return false;
+  joint_state_ = sample;
+  if (joint_state_.qd.size() == 0) joint_state_.qd = solver::JointVector::Zero(n);
+  has_joint_state_ = true;
+  return true;
+}
+
+// ---- commands ---------------------------------------------------------------------------------
+
+CommandOutcome DockingController::refuse(std::string message) {
+  const std::lock_guard lock(command_mutex_);
+  return {false, std::move(message), phase_};
+}
+
+CommandOutcome DockingController::start(const solver::ApproachDirection& direction, double now_s) {
+  (void)now_s;
+  {
+    const std::lock_guard lock(command_mutex_);
+    const PhaseTransition t = next_phase(phase_, PhaseEvent::kStart);
+    if (t.kind != TransitionKind::kTransition) return {false, std::string(t.reason), phase_};
+  }
+  if (worker_busy_.load(std::memory_order_acquire)) {
+    return refuse("refused: START while the previous preparation solve is still running");
+  }
+  solver::JointVector q_start;
+  {
+    const std::lock_guard lock(handoff_mutex_);
+    if (!has_joint_state_ && !shared_started_) {
+      return refuse("refused: START before any joint state arrived on the joint-state topic");
+    }
+    q_start = shared_started_ ? shared_commanded_q_ : joint_state_.q;
+  }
+  PlanQuery query;
+  query.heading_rad = direction.heading();
+  query.pitch_rad = direction.pitch();
+  query.nominal = options_.nominal;
+  const PlanAnswer answer = lookup_.answer(query);
+  if (answer.status != PlanStatus::kOk || !answer.nominal) {
+    return refuse(format("refused: START for heading %.3f deg, pitch %.3f deg: %s (%s)",
+                         direction.heading() * kRadToDeg, direction.pitch() * kRadToDeg,
+                         std::string(to_string(answer.status)).c_str(), answer.message.c_str()));
+  }
+  auto setup = std::make_unique<RunSetup>();
+  setup->direction.emplace(answer.heading_rad, answer.pitch_rad);
+  setup->direction_index = lookup_.nearest(answer.heading_rad, answer.pitch_rad).first;
+  setup->q_nominal = solver::JointVector::Map(answer.nominal->q.data(),
+                                              static_cast<Eigen::Index>(answer.nominal->q.size()));
+  setup->s_nominal_m = answer.nominal->s_m;
+  const solver::JointVector q_nominal = setup->q_nominal;
+  solver::JointVector safe_q = q_start, safe_qd = solver::JointVector::Zero(chain_.dof());
+  step_.make_safe(&safe_q, &safe_qd);
+  CommandOutcome outcome;
+  {
+    const std::lock_guard lock(command_mutex_);
+    const PhaseTransition t = next_phase(phase_, PhaseEvent::kStart);
+    if (t.kind != TransitionKind::kTransition) return {false, std::string(t.reason), phase_};
+    setup_ = std::move(setup);
+    preparation_ready_.store(false, std::memory_order_release);
+    worker_busy_.store(true, std::memory_order_release);
+    phase_ = t.to;
+    reason_ = t.reason.data();
+    detail_[0] = '\0';
+    ++changes_;
+    ++command_epoch_;
+    outcome = {true, std::string(t.reason), phase_};
+  }
+  if (worker_.joinable()) worker_.join();  // finished: worker_busy_ was false
+  worker_ = std::thread(&DockingController::run_preparation, this, safe_q, q_nominal);
+  return outcome;
+}
+
+CommandOutcome DockingController::command(PhaseEvent event, double now_s) {
+  (void)now_s;
+  const std::lock_guard lock(command_mutex_);
+  const PhaseTransition t = next_phase(phase_, event);
+  if (t.kind != TransitionKind::kTransition) return {false, std::string(t.reason), phase_};
+  if (t.to != phase_) ++changes_;
+  phase_ = t.to;
+  reason_ = t.reason.data();
+  detail_[0] = '\0';
+  ++command_epoch_;
+  return {true, std::string(t.reason), phase_};
+}
+
+CommandOutcome DockingController::abort(double now_s) { return command(PhaseEvent::kAbort, now_s); }
+CommandOutcome DockingController::reset(double now_s) { return command(PhaseEvent::kReset, now_s); }
+CommandOutcome DockingController::shutdown(double now_s) {
+  return command(PhaseEvent::kShutdown, now_s);
+}
+
+// The worker: the preparation motion from the start configuration to the nominal docking pose.
+void DockingController::run_preparation(solver::JointVector q_start, solver::JointVector q_nominal) {
+  Preparation& out = *preparation_;
+  out.ok = false;
+  out.message.clear();
+  try {
+    if (clearance_ != nullptr) {
+      solver::PreparationPlanner planner(chain_, *clearance_, options_.preparation);
+      solver::PreparationOutput plan;
+      if (planner.plan(q_start, q_nominal, &plan) == solver::MotionResult::kOk) {
+        out.trajectory = std::move(plan.trajectory);
+        out.ok = true;
+      } else {
+        out.message = plan.message;
+      }
+    } else {
+      solver::MotionInput request;
+      request.q0 = q_start;
+      request.qf = q_nominal;
+      solver::SynchronizedProfile profile;
+      if (solver::synchronized_profile(limits_, request, &profile, &out.message) ==
+          solver::MotionResult::kOk) {
+        out.trajectory = solver::JointTrajectory::FromProfile(profile);
+        out.ok = true;
+      }
+    }
+  } catch (const std::exception& e) {
+    out.message = e.what();
+  }
+  preparation_ready_.store(true, std::memory_order_release);
+  worker_busy_.store(false, std::memory_order_release);
+}
+
+// ---- the tick ---------------------------------------------------------------------------------
+
+TickResult DockingController::tick(double now_s, Setpoint* out) {
+  try {
+    return tick_impl(now_s, out);
+  } catch (...) {
+    // Nothing in the tick should throw; if something does, hold and fall back rather than let a
+    // control thread die with the arm moving.
+    hold(dt_nominal_);
+    apply_event(PhaseEvent::kInternalError, seen_epoch_);
+    TickResult r;
+    if (started_ && out != nullptr) {
+      out->seq = ++seq_;
+      out->stamp_s = last_now_;
+      out->q = cmd_q_;
+      out->qd = cmd_qd_;
+      out->qdd = cmd_qdd_;
+      r.wrote_setpoint = true;
+    }
+    r.phase = tick_phase_;
+    return r;
+  }
+}
+
+void DockingController::drain_inputs() {
+  {
+    const std::lock_guard lock(handoff_mutex_);
+    drained_count_ = pending_count_;
+    for (int k = 0; k < pending_count_; ++k) {
+      drained_[k].sample.stamp_s = pending_[k].sample.stamp_s;
+      drained_[k].sample.p_DV = pending_[k].sample.p_DV;
+      drained_[k].sample.q_DV = pending_[k].sample.q_DV;
+      drained_[k].sample.v_DV_mps = pending_[k].sample.v_DV_mps;
+      drained_[k].sample.omega_rps = pending_[k].sample.omega_rps;
+      drained_[k].sample.covariance = pending_[k].sample.covariance;
+      drained_[k].sample.has_velocity = pending_[k].sample.has_velocity;
+      drained_[k].receive_time_s = pending_[k].receive_time_s;
+    }
+    pending_count_ = 0;
+    joint_copy_valid_ = has_joint_state_;
+    if (has_joint_state_) {
+      joint_copy_.stamp_s = joint_state_.stamp_s;
+      joint_copy_.q = joint_state_.q;
+      joint_copy_.qd = joint_state_.qd;
+    }
+    shared_commanded_q_ = cmd_q_;
+    shared_started_ = started_;
+  }
+  for (int k = 0; k < drained_count_; ++k) {
+    estimator_.update(drained_[k].sample, drained_[k].receive_time_s);
+  }
+}
+
+void DockingController::enter_phase(Phase phase, double now_s) {
+  phase_t0_ = now_s;
+  switch (phase) {
+    case Phase::kPreparation:
+      preparation_picked_ = false;
+      break;
+    case Phase::kServoing:
+      target_q_ = cmd_q_;
+      target_qd_.setZero();
+      target_s_ = run_->s_nominal_m;
+      ik_failures_ = 0;
+      capture_held_s_ = 0.0;
+      break;
+    case Phase::kFallback:
+      fallback_stage_ = FallbackStage::kHolding;
+      break;
+    default:
+      break;
+  }
+  tracking_ = phase == Phase::kServoing || phase == Phase::kDocking;
+  if (!tracking_) tracking_error_m_ = 0.0;
+}
+
+void DockingController::hold(double dt) {
+  step_.hold(cmd_q_, cmd_qd_, dt, &step_out_);
+  cmd_q_ = step_out_.q;
+  cmd_qd_ = step_out_.qd;
+  cmd_qdd_ = step_out_.qdd;
+  last_step_ = solver::OnlineResult::kWorking;
+}
+
+void DockingController::step_toward(const solver::JointVector& q, const solver::JointVector& qd,
+                                    double dt) {
+  solver::OnlineInput in;
+  in.q = cmd_q_;
+  in.qd = cmd_qd_;
+  in.qdd = cmd_qdd_;
+  in.target_q = q;
+  in.target_qd = qd;
+  in.dt_s = dt;
+  last_step_ = step_.update(in, &step_out_);
+  cmd_q_ = step_out_.q;
+  cmd_qd_ = step_out_.qd;
+  cmd_qdd_ = step_out_.qdd;
+}
+
+std::optional<PhaseEvent> DockingController::tick_preparation(double now_s, double dt) {
+  if (!preparation_picked_ && preparation_ready_.load(std::memory_order_acquire)) {
+    preparation_picked_ = true;
+    preparation_t0_ = now_s;
+    if (!preparation_->ok) {
+      hold(dt);
+      return PhaseEvent::kPreparationFailed;
+    }
+  }
+  if (!preparation_picked_) {
+    hold(dt);
+    return std::nullopt;
+  }
+  const solver::JointTrajectory& trajectory = preparation_->trajectory;
+  const double t = now_s - preparation_t0_ + dt;  // where the plan is at the end of this step
+  solver::JointVector q(chain_.dof()), qd(chain_.dof());
+  trajectory.sample(t, q.data(), qd.data(), nullptr);
+  step_toward(q, qd, dt);
+  if (t >= trajectory.duration() && last_step_ == solver::OnlineResult::kReached) {
+    return PhaseEvent::kPreparationDone;
+  }
+  return std::nullopt;
+}
+
+void DockingController::set_detail(const char* pattern, double a, double b, double c) {
+  std::snprintf(pending_detail_.data(), pending_detail_.size(), pattern, a, b, c);
+}
+
+std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double now_s, double dt) {
+  const RunSetup& run = *run_;
+  const double state_age = now_s - estimator_.stamp();
+  if (!estimator_.initialised() || state_age > options_.state_timeout_s) {
+    hold(dt);
+    set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)%.0s",
+               estimator_.initialised() ? state_age : INFINITY, options_.state_timeout_s, 0.0);
+    return PhaseEvent::kVehicleStateStale;
+  }
+  const VehicleEstimate estimate = estimator_.predict(now_s);
+  const DirectionAnalysis& direction = analysis_.directions[static_cast<std::size_t>(run.direction_index)];
+  prediction_ = predict_path(estimate, *run.direction, p_DR_, target_s_, estimate.latency_s,
+                             direction, {options_.max_capture_time_s, 0.02});
+  const PathPrediction& p = prediction_;
+  if (!p.current.in_guaranteed_region) {
+    hold(dt);
+    set_detail("path (u, v) = (%.3f, %.3f) m, m(P) = %.3f m/s", p.u_m, p.v_m, p.current.metric_mps);
+    return PhaseEvent::kVehicleLeftRegion;
+  }
+  const double allowed = (1.0 - options_.lateral_speed_margin) * p.current.metric_mps;
+  if (estimator_.updates() >= 1 && p.lateral_speed_mps > allowed) {
+    hold(dt);
+    set_detail("%.3f m/s > (1 - margin) m(P) = %.3f m/s, m(P) = %.3f m/s", p.lateral_speed_mps,
+               allowed, p.current.metric_mps);
+    return PhaseEvent::kLateralSpeedExceeded;
+  }
+  // Warm IK on the predicted path: from the current target (continues its branch), else from the
+  // commanded joints (the branch nearest the arm).
+  if (!std::isfinite(p.predicted_u_m) || !std::isfinite(p.predicted_v_m)) {
+    hold(dt);
+    set_detail("predicted path (u, v) = (%g, %g) m is not finite%.0s", p.predicted_u_m,
+               p.predicted_v_m, 0.0);
+    return PhaseEvent::kNoDockingPose;
+  }
+  const solver::ApproachPath path(*run.direction, p.predicted_u_m, p.predicted_v_m, p_DR_);
+  std::optional<solver::DockingPose> pose = poses_.solve_fast(path, target_q_);
+  if (!pose) pose = poses_.solve_fast(path, cmd_q_);
+  if (pose) {
+    ik_failures_ = 0;
+    const double a = options_.target_velocity_smoothing;
+    target_qd_ = (1.0 - a) * target_qd_ + a * (pose->q - target_q_) / dt;
+    target_q_ = pose->q;
+    target_s_ = pose->s_m;
+  } else if (++ik_failures_ >= options_.ik_failure_ticks) {
+    hold(dt);
+    set_detail("path (u, v) = (%.3f, %.3f) m, %.0f ticks without a pose", p.predicted_u_m,
+               p.predicted_v_m, static_cast<double>(ik_failures_));
+    return PhaseEvent::kNoDockingPose;
+  } else {
+    target_qd_.setZero();
+  }
+  step_toward(target_q_, target_qd_, dt);
+
+  // Tracking error: the TCP where the arm is (its joint state, else the command) to the predicted
+  // grasp point.
+  const solver::JointVector& q_arm = joint_copy_valid_ ? joint_copy_.q : cmd_q_;
+  const Eigen::Vector3d tcp = chain_.tip_pose(q_arm.data()).p_RT;
+  tracking_error_m_ = (tcp - path.point(target_s_)).norm();
+  if (phase == Phase::kServoing && now_s - phase_t0_ >= options_.tracking_error_grace_s &&
+      tracking_error_m_ > tracking_bound_m_) {
+    set_detail("%.3f m > bound %.3f m%.0s", tracking_error_m_, tracking_bound_m_, 0.0);
+    return PhaseEvent::kTrackingErrorExceeded;
+  }
+  if (phase == Phase::kDocking && tracking_error_m_ > tracking_bound_m_) {
+    set_detail("%.3f m > bound %.3f m%.0s", tracking_error_m_, tracking_bound_m_, 0.0);
+    return PhaseEvent::kTrackingErrorExceeded;
+  }
+  if (phase == Phase::kServoing) {
+    const bool in_reach = std::abs(p.distance_to_grasp_m) <= options_.capture_range_m &&
+                          tracking_error_m_ <= options_.capture_tolerance_m;
+    capture_held_s_ = in_reach ? capture_held_s_ + dt : 0.0;
+    if (in_reach && capture_held_s_ >= options_.capture_dwell_s) {
+      set_detail("distance %.3f m, tracking error %.4f m, held %.2f s", p.distance_to_grasp_m,
+                 tracking_error_m_, capture_held_s_);
+      return PhaseEvent::kCaptureConditionsHeld;
+    }
+  } else if (now_s - phase_t0_ >= options_.grasp_time_s) {
+    return PhaseEvent::kGrasped;
+  }
+  return std::nullopt;
+}
+
+void DockingController::tick_fallback(double dt) {
+  if (fallback_stage_ == FallbackStage::kHolding) {
+    hold(dt);
+    if (cmd_qd_.cwiseAbs().maxCoeff() < 1e-9) fallback_stage_ = FallbackStage::kRetreating;
+    return;
+  }
+  step_toward(run_->q_nominal, solver::JointVector::Zero(chain_.dof()), dt);
+}
+
+void DockingController::apply_event(std::optional<PhaseEvent> event,
+                                    std::uint64_t command_epoch_seen) {
+  if (!event) return;
+  const std::lock_guard lock(command_mutex_);
+  // A command since this tick read the phase wins; the next tick judges again.
+  if (command_epoch_ != command_epoch_seen) return;
+  const PhaseTransition t = next_phase(phase_, *event);
+  if (t.kind != TransitionKind::kTransition || is_command(*event)) return;
+  if (t.to != phase_) ++changes_;
+  phase_ = t.to;
+  reason_ = t.reason.data();
+  detail_ = pending_detail_;
+}
+
+TickResult DockingController::tick_impl(double now_s, Setpoint* out) {
+  // The clock: a NaN or backward now keeps time moving at the nominal rate / not at all.
+  if (!std::isfinite(now_s)) now_s = last_now_ + dt_nominal_;
+  if (started_ && now_s < last_now_) now_s = last_now_;
+  const double dt = started_ ? now_s - last_now_ : dt_nominal_;
+  last_now_ = now_s;
+
+  drain_inputs();
+  Phase phase;
+  std::uint64_t epoch;
+  bool new_run = false;
+  {
+    const std::lock_guard lock(command_mutex_);
+    phase = phase_;
+    epoch = command_epoch_;
+    seen_epoch_ = epoch;
+    if (setup_ && setup_->direction) {
+      std::swap(run_, setup_);  // no allocation: two RunSetups trade places
+      setup_->direction.reset();
+      new_run = true;
+    }
+  }
+  if (new_run && !started_) {
+    // The first run starts the command stream at the measured joints.
+    cmd_q_ = joint_copy_valid_ ? joint_copy_.q : run_->q_nominal;
+    cmd_qd_ = joint_copy_valid_ ? joint_copy_.qd : solver::JointVector::Zero(chain_.dof());
+    step_.make_safe(&cmd_q_, &cmd_qd_);
+    cmd_qdd_.setZero();
+    started_ = true;
+  }
+  TickResult result;
+  result.phase_changed = phase != tick_phase_ || new_run;
+  if (phase != tick_phase_ || new_run) enter_phase(phase, now_s);
+  tick_phase_ = phase;
+  if (!started_) {
+    result.phase = phase;
+    publish_status();
+    return result;
+  }
+  // A dt of 0 (a repeated now) still emits a setpoint: the same state again, a new seq.
+  const double step_dt = dt > 0.0 ? dt : 0.0;
+
+  std::optional<PhaseEvent> event;
+  pending_detail_[0] = '\0';
+  const bool joints_stale =
+      !joint_copy_valid_ || now_s - joint_copy_.stamp_s > options_.joint_state_timeout_s;
+  if (step_dt == 0.0) {
+    // Nothing to integrate.
+  } else if (is_active(phase) && joints_stale) {
+    hold(step_dt);
+    set_detail("newest joint state %.3f s old (joint_state_timeout_s = %.3f)%.0s",
+               joint_copy_valid_ ? now_s - joint_copy_.stamp_s : INFINITY,
+               options_.joint_state_timeout_s, 0.0);
+    event = PhaseEvent::kJointStatesStale;
+  } else if (phase == Phase::kPreparation) {
+    event = tick_preparation(now_s, step_dt);
+  } else if (phase == Phase::kServoing || phase == Phase::kDocking) {
+    event = tick_servoing(phase, now_s, step_dt);
+  } else if (phase == Phase::kFallback) {
+    tick_fallback(step_dt);
+  } else {
+    hold(step_dt);
+  }
+  apply_event(event, epoch);
+  {
+    const std::lock_guard lock(command_mutex_);
+    result.phase = phase_;
+  }
+  result.phase_changed = result.phase_changed || result.phase != phase;
+  result.step = last_step_;
+  if (out != nullptr) {
+    out->seq = ++seq_;
+    out->stamp_s = now_s;
+    out->q = cmd_q_;
+    out->qd = cmd_qd_;
+    out->qdd = cmd_qdd_;
+    result.wrote_setpoint = true;
+  }
+  publish_status();
+  return result;
+}
+
+void DockingController::publish_status() {
+  const std::lock_guard lock(status_mutex_);
+  StatusSnapshot& s = status_numbers_;
+  s.tracking_error_m = tracking_ ? tracking_error_m_ : 0.0;
+  s.in_guaranteed_region = tracking_ && prediction_.current.in_guaranteed_region;
+  s.lateral_speed_mps = prediction_.lateral_speed_mps;
+  s.metric_mps = prediction_.current.metric_mps;
+  s.time_to_capture_s = prediction_.time_to_capture_s;
+  s.distance_to_grasp_m = prediction_.distance_to_grasp_m;
+  s.gated_samples = estimator_.gated();
+  ++s.ticks;
+}
+
+StatusSnapshot DockingController::status() const {
+  StatusSnapshot s;
+  {
+    const std::lock_guard lock(status_mutex_);
+    s = status_numbers_;
+  }
+  {
+    const std::lock_guard lock(command_mutex_);
+    s.phase = phase_;
+    s.changes = changes_;
+    s.reason = reason_;
+    if (detail_[0] != '\0') s.reason += std::string(": ") + detail_.data();
+  }
+  {
+    const std::lock_guard lock(intake_mutex_);
+    s.rejected_samples = intake_.rejected();
+    s.last_rejection = last_rejection_;
+  }
+  return s;
+}
+
+}  // namespace dockplan::planner::docking
