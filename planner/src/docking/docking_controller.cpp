@@ -144,6 +144,10 @@ DockingController::DockingController(const solver::KinematicChain& chain, const 
   reason_ = "not started";
 }
 
+bool DockingController::preparation_solving() const {
+  return worker_busy_.load(std::memory_order_acquire);
+}
+
 DockingController::~DockingController() {
   if (worker_.joinable()) worker_.join();
 }
@@ -418,11 +422,12 @@ std::optional<PhaseEvent> DockingController::tick_preparation(double now_s, doub
     return std::nullopt;
   }
   const solver::JointTrajectory& trajectory = preparation_->trajectory;
-  const double t = now_s - preparation_t0_ + dt;  // where the plan is at the end of this step
+  // The plan's state at the start of this step, moving at its velocity: the online step's target.
+  const double t = now_s - preparation_t0_;
   solver::JointVector q(chain_.dof()), qd(chain_.dof());
   trajectory.sample(t, q.data(), qd.data(), nullptr);
   step_toward(q, qd, dt);
-  if (t >= trajectory.duration() && last_step_ == solver::OnlineResult::kReached) {
+  if (t + dt >= trajectory.duration() && last_step_ == solver::OnlineResult::kReached) {
     return PhaseEvent::kPreparationDone;
   }
   return std::nullopt;

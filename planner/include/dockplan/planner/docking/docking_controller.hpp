@@ -160,6 +160,9 @@ class DockingController {
 
   /// Thread-safe.
   StatusSnapshot status() const;
+  /// The preparation solve started by the last START is still running (thread-safe). A simulator
+  /// in simulated time waits for it to keep its runs deterministic; a service does not.
+  bool preparation_solving() const;
   const std::vector<std::string>& joint_names() const { return joint_names_; }
   /// The analysis the controller runs on (acceleration-aware, see the class comment).
   const Analysis& analysis() const { return analysis_; }

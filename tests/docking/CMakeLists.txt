@@ -1,0 +1,18 @@
+dockplan_test(docking_unit_test
+  SOURCES
+    vehicle_state_test.cpp
+    vehicle_estimator_test.cpp
+    path_prediction_test.cpp
+    docking_phase_test.cpp
+  DEPENDS dockplan::planner
+  LABELS unit)
+
+dockplan_test(docking_loop_test
+  SOURCES docking_loop_test.cpp
+  DEPENDS dockplan::planner
+  LABELS integration)
+
+dockplan_test(docking_property_test
+  SOURCES docking_property_test.cpp
+  DEPENDS dockplan::planner rapidcheck
+  LABELS property)

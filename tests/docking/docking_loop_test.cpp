@@ -1,0 +1,262 @@
+// The kinematic loop: ideal actuators (the joint state equals the last setpoint), the reference
+// arm, a real analysis, a simulated vehicle streaming DVL-INS-like states at 10 Hz; no DDS.
+
+#include "dockplan/planner/docking/docking_controller.hpp"
+
+#include <cmath>
+#include <limits>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "dockplan/planner/docking/path_prediction.hpp"
+#include "servo_fixture.hpp"
+
+namespace dockplan::planner::docking {
+namespace {
+
+using testing::reference_point;
+using testing::servo_analysis;
+using testing::servo_chain;
+using testing::servo_direction;
+using testing::servo_nominal;
+using testing::SimulatedVehicle;
+
+constexpr double kDt = 0.01;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A start configuration 0.3 rad away from the nominal pose in two joints: PREPARATION has work.
+solver::JointVector home_q() {
+  const planner::NominalDockingPose nominal = servo_nominal();
+  solver::JointVector q = solver::JointVector::Map(nominal.q.data(), 5);
+  q[1] += 0.3;
+  q[2] -= 0.3;
+  return q;
+}
+
+double metric_at(double u_m, double v_m) {
+  return assess_grid_path(servo_analysis().directions[0], u_m, v_m).metric_mps;
+}
+
+// Simulated time runs faster than the worker thread: let it finish, as a simulator would.
+void wait_for_preparation(const DockingController& controller) {
+  while (controller.preparation_solving()) std::this_thread::yield();
+}
+
+struct LoopRecord {
+  Phase final_phase = Phase::kIdle;
+  double servo_start_s = kInf;
+  double fallback_s = kInf;
+  std::string fallback_reason;
+  double docked_s = kInf;
+  double max_tracking_error_before_fallback_m = 0.0;
+  double last_state_stamp_s = -kInf;
+  Phase phase_before_fallback = Phase::kIdle;
+};
+
+// How the vehicle drifts: from the moment SERVOING starts, or once it is within a distance of the
+// grasp point.
+struct Scenario {
+  SimulatedVehicle vehicle;
+  double drift_rate_mps = 0.0;
+  double drift_within_m = kInf;  // start drifting this far before the grasp point (kInf: at once)
+  double silent_after_servo_s = kInf;  // the vehicle's states stop this long into SERVOING
+  double duration_s = 20.0;
+};
+
+LoopRecord run_loop(DockingController& controller, Scenario scenario) {
+  LoopRecord record;
+  SimulatedVehicle& vehicle = scenario.vehicle;
+  const double s_grasp = servo_nominal().s_m;
+  JointStateSample joints;
+  joints.q = home_q();
+  joints.qd = solver::JointVector::Zero(5);
+  joints.stamp_s = 0.0;
+  EXPECT_TRUE(controller.offer_joint_state(joints, 0.0));
+  const CommandOutcome started = controller.start(servo_direction(), 0.0);
+  EXPECT_TRUE(started.accepted) << started.message;
+  wait_for_preparation(controller);
+  bool drifting = false;
+  for (int k = 0; k * kDt <= scenario.duration_s; ++k) {
+    const double now = k * kDt;
+    const bool silent = now >= record.servo_start_s + scenario.silent_after_servo_s;
+    if (!drifting && now >= record.servo_start_s &&
+        s_grasp - (vehicle.s0_m + vehicle.approach_speed_mps * now) <= scenario.drift_within_m) {
+      drifting = true;
+      // Continue from where it is: same offset now, drifting from here on.
+      vehicle.drift_from_s = now;
+      vehicle.u_rate_mps = scenario.drift_rate_mps;
+    }
+    if (k % 10 == 0 && !silent) {
+      const IntakeResult r = controller.offer_vehicle_state(vehicle.sample(now), now);
+      EXPECT_TRUE(r.accepted()) << r.message;
+      record.last_state_stamp_s = now;
+    }
+    if (k > 0) {
+      joints.stamp_s = now;
+      EXPECT_TRUE(controller.offer_joint_state(joints, now));
+    }
+    Setpoint setpoint;
+    const TickResult result = controller.tick(now, &setpoint);
+    EXPECT_TRUE(result.wrote_setpoint);
+    joints.q = setpoint.q;
+    joints.qd = setpoint.qd;
+    const StatusSnapshot status = controller.status();
+    if (result.phase == Phase::kServoing && record.servo_start_s == kInf) record.servo_start_s = now;
+    if (result.phase == Phase::kFallback && record.fallback_s == kInf) {
+      record.fallback_s = now;
+      record.fallback_reason = status.reason;
+    }
+    if (record.fallback_s == kInf && result.phase != Phase::kFallback) {
+      record.phase_before_fallback = result.phase;
+      record.max_tracking_error_before_fallback_m =
+          std::max(record.max_tracking_error_before_fallback_m, status.tracking_error_m);
+    }
+    record.final_phase = result.phase;
+    if (result.phase == Phase::kDocked) {
+      record.docked_s = now;
+      break;
+    }
+    if (result.phase == Phase::kFallback && now > record.fallback_s + 0.5) break;
+  }
+  std::cout << "servoing at " << record.servo_start_s << " s, fallback at " << record.fallback_s
+            << " s (" << record.fallback_reason << "), docked at " << record.docked_s
+            << " s; largest tracking error before fallback "
+            << record.max_tracking_error_before_fallback_m << " m\n";
+  return record;
+}
+
+// A vehicle 3 m before the grasp point of the optimal path, approaching at 0.5 m/s.
+Scenario approach(double u0_m) {
+  Scenario s;
+  s.vehicle.u0_m = u0_m;
+  s.vehicle.v0_m = 0.0;
+  s.vehicle.s0_m = servo_nominal().s_m - 3.0;
+  s.vehicle.approach_speed_mps = 0.5;
+  s.vehicle.drift_from_s = kInf;
+  return s;
+}
+
+TEST(DockingLoop, DocksAVehicleDriftingAtHalfTheMetric) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  ASSERT_GT(s.drift_rate_mps, 0.05);
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+  EXPECT_LT(r.servo_start_s, r.docked_s);
+  const StatusSnapshot status = controller.status();
+  EXPECT_EQ(status.rejected_samples, 0u);
+  EXPECT_GE(status.changes, 4u);  // PREPARATION, SERVOING, DOCKING, DOCKED
+}
+
+TEST(DockingLoop, FallsBackOnLateralSpeedAtTwiceTheMetricBeforeTheTrackingErrorExceedsDth) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  Scenario s = approach(0.0);
+  s.drift_rate_mps = 2.0 * metric_at(0.0, 0.0);
+  s.drift_within_m = 0.5;  // a current sets in 1 s before capture
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_EQ(r.phase_before_fallback, Phase::kServoing);
+  EXPECT_NE(r.fallback_reason.find("lateral speed exceeds m(P)"), std::string::npos)
+      << r.fallback_reason;
+  EXPECT_LT(r.max_tracking_error_before_fallback_m, servo_analysis().study.d_th_m);
+}
+
+TEST(DockingLoop, FallsBackOnLateralSpeedKnownBeforeServoing) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  Scenario s = approach(-0.3);
+  s.vehicle.drift_from_s = 0.0;
+  s.vehicle.u_rate_mps = 2.0 * metric_at(0.0, 0.0);
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("lateral speed exceeds m(P)"), std::string::npos)
+      << r.fallback_reason;
+  EXPECT_LE(r.fallback_s, r.servo_start_s + kDt);
+}
+
+TEST(DockingLoop, AVehicleWhoseStateStopsFallsBackWithinTheTimeoutPlusOneTick) {
+  ControllerOptions options;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(0.0);
+  s.silent_after_servo_s = 0.5;
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("vehicle state stale"), std::string::npos) << r.fallback_reason;
+  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s + kDt + 1e-9);
+  EXPECT_GT(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s - 1e-9);
+}
+
+TEST(DockingLoop, AbortHoldsThenRetreatsToTheNominalPoseWithinLimits) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  const solver::MotionLimits limits = solver::MotionLimits::FromChain(servo_chain());
+  JointStateSample joints;
+  joints.q = home_q();
+  joints.stamp_s = 0.0;
+  ASSERT_TRUE(controller.offer_joint_state(joints, 0.0));
+  ASSERT_TRUE(controller.start(servo_direction(), 0.0).accepted);
+  wait_for_preparation(controller);
+  Setpoint sp;
+  for (int k = 0; k < 30; ++k) {  // mid-preparation, moving
+    controller.tick(k * kDt, &sp);
+    joints.q = sp.q;
+    joints.stamp_s = (k + 1) * kDt;
+    controller.offer_joint_state(joints, joints.stamp_s);
+  }
+  ASSERT_GT(sp.qd.cwiseAbs().maxCoeff(), 0.01);
+  const CommandOutcome aborted = controller.abort(0.3);
+  EXPECT_TRUE(aborted.accepted);
+  EXPECT_EQ(aborted.phase, Phase::kFallback);
+  solver::JointVector v_prev = sp.qd;
+  for (int k = 30; k < 1000; ++k) {
+    controller.tick(k * kDt, &sp);
+    for (int i = 0; i < 5; ++i) {
+      ASSERT_LE(std::abs(sp.qd[i]), limits.velocity[i] * (1 + 1e-12));
+      ASSERT_LE(std::abs(sp.qd[i] - v_prev[i]), limits.acceleration[i] * kDt * (1 + 1e-9));
+    }
+    v_prev = sp.qd;
+    joints.q = sp.q;
+    joints.stamp_s = (k + 1) * kDt;
+    controller.offer_joint_state(joints, joints.stamp_s);
+  }
+  const planner::NominalDockingPose nominal = servo_nominal();
+  EXPECT_LT((sp.q - solver::JointVector::Map(nominal.q.data(), 5)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(controller.reset(10.0).phase, Phase::kIdle);
+}
+
+TEST(DockingLoop, StartRefusesAnUncoveredDirectionAndAStartWithoutJointStates) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  const CommandOutcome no_joints = controller.start(servo_direction(), 0.0);
+  EXPECT_FALSE(no_joints.accepted);
+  EXPECT_NE(no_joints.message.find("refused: START before any joint state"), std::string::npos)
+      << no_joints.message;
+  JointStateSample joints;
+  joints.q = home_q();
+  ASSERT_TRUE(controller.offer_joint_state(joints, 0.0));
+  const CommandOutcome sideways =
+      controller.start(solver::ApproachDirection::FromDegrees(90.0, 0.0), 0.0);
+  EXPECT_FALSE(sideways.accepted);
+  EXPECT_EQ(sideways.phase, Phase::kIdle);
+  EXPECT_NE(sideways.message.find("refused: START for heading 90.000 deg"), std::string::npos)
+      << sideways.message;
+  EXPECT_TRUE(controller.start(servo_direction(), 0.0).accepted);
+  const CommandOutcome again = controller.start(servo_direction(), 0.0);
+  EXPECT_FALSE(again.accepted);
+  EXPECT_EQ(again.message, "refused: START while PREPARATION: a docking is in progress (ABORT first)");
+}
+
+TEST(DockingLoop, NoSetpointBeforeTheFirstStart) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  Setpoint sp;
+  sp.seq = 77;
+  const TickResult r = controller.tick(0.0, &sp);
+  EXPECT_FALSE(r.wrote_setpoint);
+  EXPECT_EQ(sp.seq, 77u);
+  EXPECT_EQ(r.phase, Phase::kIdle);
+}
+
+}  // namespace
+}  // namespace dockplan::planner::docking
