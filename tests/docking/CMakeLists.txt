@@ -12,6 +12,12 @@ dockplan_test(docking_loop_test
   DEPENDS dockplan::planner
   LABELS integration)
 
+# Replaces the global operator new to count allocations: a binary of its own.
+dockplan_test(docking_tick_test
+  SOURCES docking_tick_test.cpp
+  DEPENDS dockplan::planner
+  LABELS integration)
+
 dockplan_test(docking_property_test
   SOURCES docking_property_test.cpp
   DEPENDS dockplan::planner rapidcheck

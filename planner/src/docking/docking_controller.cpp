@@ -89,6 +89,7 @@ bool finite_joints(const solver::JointVector& v, int n) { return v.size() == n &
 }  // namespace
 
 struct DockingController::RunSetup {
+  std::uint64_t run = 0;  // the command epoch of its START
   std::optional<solver::ApproachDirection> direction;
   int direction_index = -1;
   solver::JointVector q_nominal;
@@ -101,6 +102,7 @@ struct DockingController::PendingSample {
 };
 
 struct DockingController::Preparation {
+  std::uint64_t run = 0;  // the START it belongs to
   bool ok = false;
   std::string message;
   solver::JointTrajectory trajectory;
@@ -129,7 +131,6 @@ DockingController::DockingController(const solver::KinematicChain& chain, const 
       }()),
       pending_(new PendingSample[kPendingCapacity]),
       setup_(std::make_unique<RunSetup>()),
-      preparation_(std::make_unique<Preparation>()),
       run_(std::make_unique<RunSetup>()),
       estimator_(options.estimator),
       drained_(new PendingSample[kPendingCapacity]) {
@@ -142,6 +143,7 @@ DockingController::DockingController(const solver::KinematicChain& chain, const 
   target_q_ = target_qd_ = solver::JointVector::Zero(n);
   shared_commanded_q_ = solver::JointVector::Zero(n);
   reason_ = "not started";
+  preparation_ = std::make_unique<Preparation>();
 }
 
 bool DockingController::preparation_solving() const {
@@ -238,12 +240,14 @@ CommandOutcome DockingController::start(const solver::ApproachDirection& directi
   solver::JointVector safe_q = q_start, safe_qd = solver::JointVector::Zero(chain_.dof());
   step_.make_safe(&safe_q, &safe_qd);
   CommandOutcome outcome;
+  std::uint64_t run = 0;
   {
     const std::lock_guard lock(command_mutex_);
     const PhaseTransition t = next_phase(phase_, PhaseEvent::kStart);
     if (t.kind != TransitionKind::kTransition) return {false, std::string(t.reason), phase_};
+    run = command_epoch_ + 1;
+    setup->run = run;
     setup_ = std::move(setup);
-    preparation_ready_.store(false, std::memory_order_release);
     worker_busy_.store(true, std::memory_order_release);
     phase_ = t.to;
     reason_ = t.reason.data();
@@ -253,7 +257,7 @@ CommandOutcome DockingController::start(const solver::ApproachDirection& directi
     outcome = {true, std::string(t.reason), phase_};
   }
   if (worker_.joinable()) worker_.join();  // finished: worker_busy_ was false
-  worker_ = std::thread(&DockingController::run_preparation, this, safe_q, q_nominal);
+  worker_ = std::thread(&DockingController::run_preparation, this, run, safe_q, q_nominal);
   return outcome;
 }
 
@@ -277,10 +281,11 @@ CommandOutcome DockingController::shutdown(double now_s) {
 }
 
 // The worker: the preparation motion from the start configuration to the nominal docking pose.
-void DockingController::run_preparation(solver::JointVector q_start, solver::JointVector q_nominal) {
-  Preparation& out = *preparation_;
-  out.ok = false;
-  out.message.clear();
+void DockingController::run_preparation(std::uint64_t run, solver::JointVector q_start,
+                                        solver::JointVector q_nominal) {
+  auto result = std::make_unique<Preparation>();
+  Preparation& out = *result;
+  out.run = run;
   try {
     if (clearance_ != nullptr) {
       solver::PreparationPlanner planner(chain_, *clearance_, options_.preparation);
@@ -305,7 +310,16 @@ void DockingController::run_preparation(solver::JointVector q_start, solver::Joi
   } catch (const std::exception& e) {
     out.message = e.what();
   }
-  preparation_ready_.store(true, std::memory_order_release);
+  // Hand-off: the tick takes published_ by a pointer swap; what it gave back is freed here, on the
+  // worker, outside the lock.
+  std::unique_ptr<Preparation> retired;
+  {
+    const std::lock_guard lock(preparation_mutex_);
+    retired = std::move(retired_);
+    retired_ = std::move(published_);
+    published_ = std::move(result);
+  }
+  retired.reset();
   worker_busy_.store(false, std::memory_order_release);
 }
 
@@ -367,6 +381,7 @@ void DockingController::enter_phase(Phase phase, double now_s) {
   switch (phase) {
     case Phase::kPreparation:
       preparation_picked_ = false;
+      preparation_t0_ = -1.0;
       break;
     case Phase::kServoing:
       target_q_ = cmd_q_;
@@ -409,8 +424,14 @@ void DockingController::step_toward(const solver::JointVector& q, const solver::
 }
 
 std::optional<PhaseEvent> DockingController::tick_preparation(double now_s, double dt) {
-  if (!preparation_picked_ && preparation_ready_.load(std::memory_order_acquire)) {
-    preparation_picked_ = true;
+  if (!preparation_picked_) {
+    const std::lock_guard lock(preparation_mutex_);
+    if (published_ && published_->run == run_->run) {
+      std::swap(preparation_, published_);
+      preparation_picked_ = true;
+    }
+  }
+  if (preparation_picked_ && preparation_t0_ < 0.0) {
     preparation_t0_ = now_s;
     if (!preparation_->ok) {
       hold(dt);

@@ -177,7 +177,8 @@ class DockingController {
 
   CommandOutcome command(PhaseEvent event, double now_s);
   CommandOutcome refuse(std::string message);
-  void run_preparation(solver::JointVector q_start, solver::JointVector q_nominal);
+  void run_preparation(std::uint64_t run, solver::JointVector q_start,
+                       solver::JointVector q_nominal);
   TickResult tick_impl(double now_s, Setpoint* out);
   void enter_phase(Phase phase, double now_s);
   void drain_inputs();
@@ -230,8 +231,12 @@ class DockingController {
   // The preparation worker.
   std::thread worker_;
   std::atomic<bool> worker_busy_{false};
-  std::atomic<bool> preparation_ready_{false};
-  std::unique_ptr<Preparation> preparation_;
+  // The worker publishes its result into published_; the tick swaps it with its own
+  // preparation_ (pointer moves under preparation_mutex_, nothing else) when it belongs to the
+  // tick's run; the worker frees what comes back (retired_) on its next result or at destruction.
+  std::mutex preparation_mutex_;
+  std::unique_ptr<Preparation> published_;
+  std::unique_ptr<Preparation> retired_;
 
   // Tick thread only.
   std::unique_ptr<RunSetup> run_;
@@ -249,6 +254,7 @@ class DockingController {
   JointStateSample joint_copy_;
   bool joint_copy_valid_ = false;
   // run state
+  std::unique_ptr<Preparation> preparation_;  // the plan the tick samples (tick-owned)
   bool preparation_picked_ = false;
   double preparation_t0_ = 0.0;
   double phase_t0_ = 0.0;
