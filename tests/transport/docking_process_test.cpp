@@ -41,15 +41,16 @@ using namespace std::chrono_literals;
 namespace C = msg::DockingStatus_Constants;
 using testing::Child;
 
-std::string quick_study() { return std::string(DOCKPLAN_SOURCE_DIR) + "/models/studies/quick.yaml"; }
+std::string docking_study() { return std::string(DOCKPLAN_SOURCE_DIR) + "/models/studies/docking.yaml"; }
 
-/// An ideal arm: publishes joint states equal to the last setpoint (q = 0 before the first), at
-/// 100 Hz, and records every setpoint's sequence number and values.
+/// An ideal arm: publishes joint states equal to the last setpoint (the reference arm's home,
+/// stowed against the DS, before the first), at 100 Hz, and records every setpoint's sequence
+/// number.
 class IdealBridge {
  public:
   IdealBridge(transport::Participant& participant, std::vector<std::string> names)
       : names_(std::move(names)),
-        q_(names_.size(), 0.0),
+        q_(home_deg_.size()),
         states_(participant, transport::topics::kJointStates, transport::qos::kState),
         setpoints_(participant, transport::topics::kJointSetpoint, transport::qos::kStream,
                    [this](msg::JointSetpoint& sp, const eprosima::fastdds::dds::SampleInfo&) {
@@ -57,7 +58,10 @@ class IdealBridge {
                      if (sp.position().size() == names_.size()) q_ = sp.position();
                      seqs_.push_back(sp.seq());
                    }),
-        thread_([this] { run(); }) {}
+        thread_([this] { run(); }) {
+    std::lock_guard lock(mutex_);
+    for (std::size_t i = 0; i < q_.size(); ++i) q_[i] = home_deg_[i] * std::numbers::pi / 180.0;
+  }
   ~IdealBridge() {
     stop_ = true;
     thread_.join();
@@ -81,6 +85,8 @@ class IdealBridge {
       std::this_thread::sleep_for(10ms);
     }
   }
+  // models/reference_5dof.preparation.yaml's home: slew 0, shoulder 80, elbow -150, wrists 0 deg.
+  const std::vector<double> home_deg_{0.0, 80.0, -150.0, 0.0, 0.0};
   std::vector<std::string> names_;
   std::mutex mutex_;
   std::vector<double> q_;
@@ -131,7 +137,7 @@ class StatusLog {
 TEST(DockingProcessTest, StartDocksADriftingVehicleAndAKilledVehicleFallsBack) {
   const int domain = testing::claim_test_domain();
   const std::string d = std::to_string(domain);
-  Child serve({DOCKPLAN_EXECUTABLE, "serve", "--study", quick_study(), "--domain", d,
+  Child serve({DOCKPLAN_EXECUTABLE, "serve", "--study", docking_study(), "--domain", d,
                "--on-demand-bound-deg", "0", "--rate", "100", "--state-timeout", "0.5"});
   ASSERT_GT(serve.pid(), 0);
 

@@ -118,6 +118,10 @@ void DockingNode::step(double now_s) {
 void DockingNode::tick(double now_s) {
   const docking::TickResult result = controller_.tick(now_s, &setpoint_);
   ticks_.fetch_add(1, std::memory_order_relaxed);
+  if (result.phase_changed) {
+    status_wake_.store(true, std::memory_order_relaxed);
+    stop_cv_.notify_one();  // no lock needed to notify; the status thread publishes the change now
+  }
   if (!result.wrote_setpoint) return;
   FillJointSetpoint(setpoint_, &setpoint_message_);
   if (setpoints_.write(setpoint_message_)) {
@@ -163,7 +167,9 @@ void DockingNode::status_loop() {
     lock.unlock();
     publish_status_if_due(WallClockSeconds(), false);
     lock.lock();
-    stop_cv_.wait_for(lock, std::chrono::milliseconds(10), [this] { return stop_.load(); });
+    stop_cv_.wait_for(lock, std::chrono::milliseconds(10), [this] {
+      return stop_.load() || status_wake_.exchange(false, std::memory_order_relaxed);
+    });
   }
 }
 

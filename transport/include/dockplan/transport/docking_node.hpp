@@ -146,6 +146,7 @@ class DockingNode {
   std::unique_ptr<ServiceServer<CommandService>> commands_server_;
 
   std::atomic<bool> stop_{false};
+  std::atomic<bool> status_wake_{false};  // a tick changed the phase: publish the status now
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;
   std::thread tick_thread_;
