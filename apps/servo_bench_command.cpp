@@ -146,33 +146,45 @@ std::vector<double> period_errors(const ServoBenchArgs& args, const Setup& setup
   std::vector<double> arrivals;
   arrivals.reserve(static_cast<std::size_t>(rate_hz * (args.dds_seconds + 60.0)));
   std::atomic<bool> recording{false};
-  docking::JointStateSample joints;
-  joints.q = solver::JointVector::Zero(setup.chain.dof());
-  // The ideal arm closes the loop: every setpoint received comes back as the joint state.
+  std::mutex q_mutex;
+  solver::JointVector q_arm = solver::JointVector::Zero(setup.chain.dof());
+  // The ideal arm closes the loop: the newest setpoint received is the arm's position, reported
+  // at 200 Hz by a thread of its own (as a bridge would), so joint states keep coming however
+  // the setpoint stream is delayed.
   transport::Reader<msg::JointSetpointPubSubType> setpoints(
       bridge_participant, transport::topics::kJointSetpoint, transport::qos::kStream,
       [&](msg::JointSetpoint& sp, const eprosima::fastdds::dds::SampleInfo&) {
         const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-        docking::JointStateSample js;
-        js.stamp_s = transport::WallClockSeconds();
-        js.q = solver::JointVector::Map(sp.position().data(), static_cast<Eigen::Index>(sp.position().size()));
-        controller.offer_joint_state(js, js.stamp_s);
+        {
+          std::lock_guard lock(q_mutex);
+          q_arm = solver::JointVector::Map(sp.position().data(), static_cast<Eigen::Index>(sp.position().size()));
+        }
         if (recording.load()) {
           std::lock_guard lock(mutex);
           arrivals.push_back(now);
         }
       });
   const double t0 = transport::WallClockSeconds();
-  joints.stamp_s = t0;
-  controller.offer_joint_state(joints, t0);
   std::atomic<bool> stop{false};
   std::thread navigation([&] {
+    double next_vehicle = 0.0;
     while (!stop.load()) {
       const double now = transport::WallClockSeconds();
-      controller.offer_vehicle_state(vehicle.at(now - t0, now, "bench"), now);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      docking::JointStateSample joints;
+      joints.stamp_s = now;
+      {
+        std::lock_guard lock(q_mutex);
+        joints.q = q_arm;
+      }
+      controller.offer_joint_state(joints, now);
+      if (now >= next_vehicle) {
+        controller.offer_vehicle_state(vehicle.at(now - t0, now, "bench"), now);
+        next_vehicle = now + 0.1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   transport::DockingNodeOptions node_options;
   node_options.rate_hz = rate_hz;
   node_options.realtime_priority = args.realtime_priority;
