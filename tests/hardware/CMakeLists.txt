@@ -1,5 +1,16 @@
 # The device seam, the loopback mock and the simulated devices (no DDS).
 dockplan_test(device_test
-  SOURCES device_lifecycle_test.cpp simulated_arm_test.cpp
+  SOURCES device_lifecycle_test.cpp simulated_arm_test.cpp scenario_sensor_test.cpp
   DEPENDS dockplan::hardware
   LABELS hardware)
+
+# The bridge with real loopback participants; the watchdog test SIGKILLs a setpoint publisher.
+add_executable(setpoint_publisher setpoint_publisher.cpp)
+target_link_libraries(setpoint_publisher PRIVATE dockplan::transport)
+dockplan_warnings(setpoint_publisher)
+dockplan_test(bridge_test
+  SOURCES bridge_test.cpp
+  DEPENDS dockplan::hardware
+  LABELS dds)
+target_compile_definitions(bridge_test PRIVATE SETPOINT_PUBLISHER="$<TARGET_FILE:setpoint_publisher>")
+add_dependencies(bridge_test setpoint_publisher)
