@@ -23,5 +23,6 @@ Command add_motion_bench_command(CLI::App& app);
 Command add_analyze_command(CLI::App& app);
 Command add_ik_command(CLI::App& app);
 Command add_ik_bench_command(CLI::App& app);
+Command add_bridge_command(CLI::App& app);
 
 }  // namespace dockplan::apps

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       dockplan::apps::add_analyze_command(app),
       dockplan::apps::add_ik_command(app),
       dockplan::apps::add_ik_bench_command(app),
+      dockplan::apps::add_bridge_command(app),
   };
 
   try {

@@ -14,3 +14,11 @@ dockplan_test(bridge_test
   LABELS dds)
 target_compile_definitions(bridge_test PRIVATE SETPOINT_PUBLISHER="$<TARGET_FILE:setpoint_publisher>")
 add_dependencies(bridge_test setpoint_publisher)
+
+# Two processes: spawns the built `dockplan bridge`.
+dockplan_test(bridge_process_test
+  SOURCES bridge_process_test.cpp
+  DEPENDS dockplan::transport
+  LABELS dds)
+target_compile_definitions(bridge_process_test PRIVATE DOCKPLAN_EXECUTABLE="$<TARGET_FILE:dockplan>")
+add_dependencies(bridge_process_test dockplan)
