@@ -655,6 +655,11 @@ void DockingController::publish_status() {
   s.time_to_capture_s = prediction_.time_to_capture_s;
   s.distance_to_grasp_m = prediction_.distance_to_grasp_m;
   s.gated_samples = estimator_.gated();
+  if (run_ && run_->direction_index >= 0) {
+    const StudyDirection& d = analysis_.directions[static_cast<std::size_t>(run_->direction_index)].direction;
+    s.heading_rad = d.heading_deg * std::numbers::pi / 180.0;
+    s.pitch_rad = d.pitch_deg * std::numbers::pi / 180.0;
+  }
   ++s.ticks;
 }
 

@@ -109,6 +109,9 @@ struct StatusSnapshot {
   double metric_mps = 0.0;            ///< m(P) at the current path, m/s
   double time_to_capture_s = 0.0;     ///< predicted, s
   double distance_to_grasp_m = 0.0;   ///< along-path distance still to go, m
+  /// The analysed approach direction the current (or last) run docks on, rad (0 before a START).
+  double heading_rad = 0.0;
+  double pitch_rad = 0.0;
   std::uint64_t rejected_samples = 0;  ///< vehicle states refused by the intake
   std::uint64_t gated_samples = 0;     ///< accepted states the filter's gate skipped as outliers
   std::string last_rejection;          ///< the latest intake message ("" when none)
