@@ -17,6 +17,12 @@ dockplan_test(serve_process_test
 target_compile_definitions(serve_process_test PRIVATE DOCKPLAN_EXECUTABLE="$<TARGET_FILE:dockplan>")
 add_dependencies(serve_process_test dockplan)
 
+# Docking messages <-> the controller's types (no participant).
+dockplan_test(docking_conversions_test
+  SOURCES docking_conversions_test.cpp
+  DEPENDS dockplan::transport
+  LABELS transport)
+
 # The docking controller over DDS: spawns `dockplan serve` and `dockplan vehicle`.
 dockplan_test(docking_process_test
   SOURCES docking_process_test.cpp

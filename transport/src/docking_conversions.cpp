@@ -83,7 +83,9 @@ std::string JointStateMapping::map(const sensor_msgs::msg::JointState& state,
       if (seen[i] == 0) {
         index_.clear();
         last_order_.clear();
-        return "name: joint '" + names_[i] + "' is missing";
+        return "name: joint '" + names_[i] + "' of the planner's model is missing (the message names " +
+               std::to_string(names.size()) + " joints" + (names.empty() ? "" : ", the first '" + names[0] + "'") +
+               "): do the bridge and the planner use the same URDF?";
       }
     }
     last_order_ = names;

@@ -228,6 +228,11 @@ void DockingNode::on_command(const msg::CommandRequest& request, msg::CommandRep
                             ": not START (1), ABORT (2) or RESET (3)",
                  controller_.status().phase};
   }
+  if (!outcome.accepted && bad_joint_states_.load() > 0 && joint_states_received_.load() > 0) {
+    // The controller saw no joint state because the wire refused them: say why.
+    outcome.message += " (" + std::to_string(bad_joint_states_.load()) + " joint states refused; the last: " +
+                       last_joint_state_error() + ")";
+  }
   reply.accepted(outcome.accepted);
   reply.message(outcome.message);
   reply.phase(ToWire(outcome.phase));
