@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -64,6 +65,9 @@ struct Scenario {
   double drift_within_m = kInf;  // start drifting this far before the grasp point (kInf: at once)
   double silent_after_servo_s = kInf;  // the vehicle's states stop this long into SERVOING
   double duration_s = 20.0;
+  // Noisy navigation: DVL-INS states with 1 cm / 1 cm/s noise, plus 1 Hz USBL fixes 0.1 m noisy,
+  // 0.3 s late, one in three an outlier 2 m off.
+  bool noisy = false;
 };
 
 LoopRecord run_loop(DockingController& controller, Scenario scenario) {
@@ -79,6 +83,12 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
   EXPECT_TRUE(started.accepted) << started.message;
   wait_for_preparation(controller);
   bool drifting = false;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const auto noise3 = [&](double sigma) {
+    return Eigen::Vector3d(sigma * gauss(rng), sigma * gauss(rng), sigma * gauss(rng));
+  };
+  int usbl_fixes = 0;
   for (int k = 0; k * kDt <= scenario.duration_s; ++k) {
     const double now = k * kDt;
     const bool silent = now >= record.servo_start_s + scenario.silent_after_servo_s;
@@ -90,9 +100,23 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       vehicle.u_rate_mps = scenario.drift_rate_mps;
     }
     if (k % 10 == 0 && !silent) {
-      const IntakeResult r = controller.offer_vehicle_state(vehicle.sample(now), now);
+      VehicleStateSample sample = vehicle.sample(now);
+      if (scenario.noisy) {
+        sample.p_DV += noise3(0.01);
+        sample.v_DV_mps += noise3(0.01);
+      }
+      const IntakeResult r = controller.offer_vehicle_state(sample, now);
       EXPECT_TRUE(r.accepted()) << r.message;
       record.last_state_stamp_s = now;
+    }
+    if (scenario.noisy && k % 100 == 30 && !silent) {
+      VehicleStateSample fix = vehicle.sample(now - 0.3);
+      fix.source = "usbl";
+      fix.has_velocity = false;
+      for (int i = 0; i < 3; ++i) fix.covariance[static_cast<std::size_t>(i * 7)] = 0.1 * 0.1;
+      fix.p_DV += noise3(0.1);
+      if (++usbl_fixes % 3 == 0) fix.p_DV.y() += 2.0;
+      EXPECT_TRUE(controller.offer_vehicle_state(fix, now).accepted());
     }
     if (k > 0) {
       joints.stamp_s = now;
@@ -151,6 +175,17 @@ TEST(DockingLoop, DocksAVehicleDriftingAtHalfTheMetric) {
   const StatusSnapshot status = controller.status();
   EXPECT_EQ(status.rejected_samples, 0u);
   EXPECT_GE(status.changes, 4u);  // PREPARATION, SERVOING, DOCKING, DOCKED
+}
+
+TEST(DockingLoop, DocksWithNoisyNavigationLateFixesAndOutliers) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.noisy = true;
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+  EXPECT_GT(controller.status().gated_samples, 0u);
 }
 
 TEST(DockingLoop, FallsBackOnLateralSpeedAtTwiceTheMetricBeforeTheTrackingErrorExceedsDth) {

@@ -540,8 +540,9 @@ std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double n
   return std::nullopt;
 }
 
-void DockingController::tick_fallback(double dt) {
-  if (fallback_stage_ == FallbackStage::kHolding) {
+void DockingController::tick_fallback(double dt, bool joints_stale) {
+  // Without joint feedback the arm only holds: retreating blind could hit what it cannot see.
+  if (fallback_stage_ == FallbackStage::kHolding || joints_stale) {
     hold(dt);
     if (cmd_qd_.cwiseAbs().maxCoeff() < 1e-9) fallback_stage_ = FallbackStage::kRetreating;
     return;
@@ -622,7 +623,7 @@ TickResult DockingController::tick_impl(double now_s, Setpoint* out) {
   } else if (phase == Phase::kServoing || phase == Phase::kDocking) {
     event = tick_servoing(phase, now_s, step_dt);
   } else if (phase == Phase::kFallback) {
-    tick_fallback(step_dt);
+    tick_fallback(step_dt, joints_stale);
   } else {
     hold(step_dt);
   }

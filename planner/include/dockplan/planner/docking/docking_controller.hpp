@@ -185,7 +185,7 @@ class DockingController {
   // The condition each phase's tick detected, if any.
   std::optional<PhaseEvent> tick_preparation(double now_s, double dt);
   std::optional<PhaseEvent> tick_servoing(Phase phase, double now_s, double dt);
-  void tick_fallback(double dt);
+  void tick_fallback(double dt, bool joints_stale);
   void step_toward(const solver::JointVector& q, const solver::JointVector& qd, double dt);
   void hold(double dt);
   void apply_event(std::optional<PhaseEvent> event, std::uint64_t command_epoch_seen);
