@@ -4,7 +4,9 @@
 #include "dockplan/planner/docking/docking_controller.hpp"
 
 #include <cmath>
+#include <chrono>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <iostream>
 #include <string>
@@ -281,6 +283,59 @@ TEST(DockingLoop, StartRefusesAnUncoveredDirectionAndAStartWithoutJointStates) {
   const CommandOutcome again = controller.start(servo_direction(), 0.0);
   EXPECT_FALSE(again.accepted);
   EXPECT_EQ(again.message, "refused: START while PREPARATION: a docking is in progress (ABORT first)");
+}
+
+// With a clearance model the preparation motion is Ipopt's, solved on the worker while the tick
+// holds the arm where it is (wall time passes: ticks are paced at 1 ms of real time here).
+TEST(DockingLoop, PreparationWithClearanceIsSolvedOnTheWorkerWhileTheTickHolds) {
+  const std::string urdf = std::string(DOCKPLAN_SOURCE_DIR) + "/models/reference_5dof.urdf";
+  const solver::ClearanceModel clearance = solver::ClearanceModel::Load(servo_chain(), urdf);
+  ControllerOptions options;
+  options.preparation.predefined_waypoints = solver::read_predefined_waypoints(
+      solver::default_preparation_file(urdf), servo_chain());
+  DockingController controller(servo_chain(), servo_analysis(), &clearance, options);
+  const double deg = std::numbers::pi / 180.0;
+  JointStateSample joints;
+  joints.q = solver::JointVector(5);
+  joints.q << 0.0, 80.0 * deg, -150.0 * deg, 0.0, 0.0;  // home: stowed against the DS
+  const solver::JointVector home = joints.q;
+  ASSERT_TRUE(controller.offer_joint_state(joints, 0.0));
+  ASSERT_TRUE(controller.start(servo_direction(), 0.0).accepted);
+  SimulatedVehicle hovering;
+  hovering.s0_m = servo_nominal().s_m - 3.0;
+  hovering.approach_speed_mps = 0.0;
+  hovering.drift_from_s = kInf;
+  int held_ticks = 0;
+  bool servoing = false;
+  double least_clearance = kInf;
+  for (int k = 0; k < 20000 && !servoing; ++k) {
+    const double now = k * kDt;
+    if (k % 10 == 0) controller.offer_vehicle_state(hovering.sample(now), now);
+    if (k > 0) {
+      joints.stamp_s = now;
+      controller.offer_joint_state(joints, now);
+    }
+    const bool solving = controller.preparation_solving();
+    Setpoint sp;
+    const TickResult r = controller.tick(now, &sp);
+    ASSERT_NE(r.phase, Phase::kFallback) << controller.status().reason;
+    if (solving) {
+      ++held_ticks;
+      ASSERT_LT((sp.q - home).cwiseAbs().maxCoeff(), 1e-12);
+      // Pace simulated time to wall time while Ipopt runs, as a service's clock would.
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    least_clearance = std::min(least_clearance, clearance.min_clearance(sp.q.data()));
+    joints.q = sp.q;
+    joints.qd = sp.qd;
+    servoing = r.phase == Phase::kServoing;
+  }
+  EXPECT_TRUE(servoing) << controller.status().reason;
+  std::cout << held_ticks << " ticks held while the worker solved; least clearance of the "
+            << "commanded motion " << least_clearance << " m\n";
+  EXPECT_GT(held_ticks, 0);
+  // The online step follows the plan within a tick of lag; the plan keeps 2 cm.
+  EXPECT_GT(least_clearance, solver::kDefaultClearanceM - 0.005);
 }
 
 TEST(DockingLoop, NoSetpointBeforeTheFirstStart) {
