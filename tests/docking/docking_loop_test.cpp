@@ -70,6 +70,7 @@ struct Scenario {
   // Noisy navigation: DVL-INS states with 1 cm / 1 cm/s noise, plus 1 Hz USBL fixes 0.1 m noisy,
   // 0.3 s late, one in three an outlier 2 m off.
   bool noisy = false;
+  double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
 };
 
 LoopRecord run_loop(DockingController& controller, Scenario scenario) {
@@ -91,8 +92,10 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
     return Eigen::Vector3d(sigma * gauss(rng), sigma * gauss(rng), sigma * gauss(rng));
   };
   int usbl_fixes = 0;
-  for (int k = 0; k * kDt <= scenario.duration_s; ++k) {
-    const double now = k * kDt;
+  const double dt = scenario.dt_s;
+  const int per_state = static_cast<int>(std::lround(0.1 / dt));  // 10 Hz navigation
+  for (int k = 0; k * dt <= scenario.duration_s; ++k) {
+    const double now = k * dt;
     const bool silent = now >= record.servo_start_s + scenario.silent_after_servo_s;
     if (!drifting && now >= record.servo_start_s &&
         s_grasp - (vehicle.s0_m + vehicle.approach_speed_mps * now) <= scenario.drift_within_m) {
@@ -101,7 +104,7 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       vehicle.drift_from_s = now;
       vehicle.u_rate_mps = scenario.drift_rate_mps;
     }
-    if (k % 10 == 0 && !silent) {
+    if (k % per_state == 0 && !silent) {
       VehicleStateSample sample = vehicle.sample(now);
       if (scenario.noisy) {
         sample.p_DV += noise3(0.01);
@@ -111,7 +114,7 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       EXPECT_TRUE(r.accepted()) << r.message;
       record.last_state_stamp_s = now;
     }
-    if (scenario.noisy && k % 100 == 30 && !silent) {
+    if (scenario.noisy && k % (10 * per_state) == 3 * per_state && !silent) {
       VehicleStateSample fix = vehicle.sample(now - 0.3);
       fix.source = "usbl";
       fix.has_velocity = false;
@@ -179,6 +182,18 @@ TEST(DockingLoop, DocksAVehicleDriftingAtHalfTheMetric) {
   EXPECT_GE(status.changes, 4u);  // PREPARATION, SERVOING, DOCKING, DOCKED
 }
 
+TEST(DockingLoop, DocksAtOneKilohertz) {
+  ControllerOptions options;
+  options.rate_hz = 1000.0;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.dt_s = 0.001;
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+}
+
 TEST(DockingLoop, DocksWithNoisyNavigationLateFixesAndOutliers) {
   DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
   Scenario s = approach(-0.1);
@@ -223,7 +238,7 @@ TEST(DockingLoop, AVehicleWhoseStateStopsFallsBackWithinTheTimeoutPlusOneTick) {
   const LoopRecord r = run_loop(controller, s);
   ASSERT_EQ(r.final_phase, Phase::kFallback);
   EXPECT_NE(r.fallback_reason.find("vehicle state stale"), std::string::npos) << r.fallback_reason;
-  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s + kDt + 1e-9);
+  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s + s.dt_s + 1e-9);
   EXPECT_GT(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s - 1e-9);
 }
 
