@@ -141,6 +141,7 @@ DockingController::DockingController(const solver::KinematicChain& chain, const 
   }
   cmd_q_ = cmd_qd_ = cmd_qdd_ = solver::JointVector::Zero(n);
   target_q_ = target_qd_ = solver::JointVector::Zero(n);
+  velocity_limits_ = chain.velocity_limits();
   shared_commanded_q_ = solver::JointVector::Zero(n);
   reason_ = "not started";
   preparation_ = std::make_unique<Preparation>();
@@ -454,90 +455,116 @@ std::optional<PhaseEvent> DockingController::tick_preparation(double now_s, doub
   return std::nullopt;
 }
 
-void DockingController::set_detail(const char* pattern, double a, double b, double c) {
-  std::snprintf(pending_detail_.data(), pending_detail_.size(), pattern, a, b, c);
+template <typename... Args>
+void DockingController::set_detail(const char* pattern, Args... args) {
+  std::snprintf(pending_detail_.data(), pending_detail_.size(), pattern, args...);
 }
 
-std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double now_s, double dt) {
+// The vehicle's state: fresh, on a path of Q, drifting slower than that path's metric allows.
+std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   const RunSetup& run = *run_;
   const double state_age = now_s - estimator_.stamp();
   if (!estimator_.initialised() || state_age > options_.state_timeout_s) {
-    hold(dt);
-    set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)%.0s",
-               estimator_.initialised() ? state_age : INFINITY, options_.state_timeout_s, 0.0);
+    set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)",
+               estimator_.initialised() ? state_age : INFINITY, options_.state_timeout_s);
     return PhaseEvent::kVehicleStateStale;
   }
   const VehicleEstimate estimate = estimator_.predict(now_s);
-  const DirectionAnalysis& direction = analysis_.directions[static_cast<std::size_t>(run.direction_index)];
+  const DirectionAnalysis& direction =
+      analysis_.directions[static_cast<std::size_t>(run.direction_index)];
   prediction_ = predict_path(estimate, *run.direction, p_DR_, target_s_, estimate.latency_s,
                              direction, {options_.max_capture_time_s, 0.02});
   const PathPrediction& p = prediction_;
   if (!p.current.in_guaranteed_region) {
-    hold(dt);
     set_detail("path (u, v) = (%.3f, %.3f) m, m(P) = %.3f m/s", p.u_m, p.v_m, p.current.metric_mps);
     return PhaseEvent::kVehicleLeftRegion;
   }
+  // The first fix of a position-only source says nothing about velocity: judge from the second.
   const double allowed = (1.0 - options_.lateral_speed_margin) * p.current.metric_mps;
   if (estimator_.updates() >= 1 && p.lateral_speed_mps > allowed) {
-    hold(dt);
     set_detail("%.3f m/s > (1 - margin) m(P) = %.3f m/s, m(P) = %.3f m/s", p.lateral_speed_mps,
                allowed, p.current.metric_mps);
     return PhaseEvent::kLateralSpeedExceeded;
   }
-  // Warm IK on the predicted path: from the current target (continues its branch), else from the
-  // commanded joints (the branch nearest the arm).
   if (!std::isfinite(p.predicted_u_m) || !std::isfinite(p.predicted_v_m)) {
-    hold(dt);
-    set_detail("predicted path (u, v) = (%g, %g) m is not finite%.0s", p.predicted_u_m,
-               p.predicted_v_m, 0.0);
+    set_detail("predicted path (u, v) = (%g, %g) m is not finite", p.predicted_u_m,
+               p.predicted_v_m);
     return PhaseEvent::kNoDockingPose;
   }
-  const solver::ApproachPath path(*run.direction, p.predicted_u_m, p.predicted_v_m, p_DR_);
+  return std::nullopt;
+}
+
+// Warm IK on the predicted path: from the current target (continues its branch), else from the
+// commanded joints (the branch nearest the arm). Keeps the last target through a few failures.
+std::optional<PhaseEvent> DockingController::update_target(const solver::ApproachPath& path,
+                                                           double dt) {
   std::optional<solver::DockingPose> pose = poses_.solve_fast(path, target_q_);
   if (!pose) pose = poses_.solve_fast(path, cmd_q_);
-  if (pose) {
-    ik_failures_ = 0;
-    const double a = options_.target_velocity_smoothing;
-    target_qd_ = (1.0 - a) * target_qd_ + a * (pose->q - target_q_) / dt;
-    target_q_ = pose->q;
-    target_s_ = pose->s_m;
-  } else if (++ik_failures_ >= options_.ik_failure_ticks) {
-    hold(dt);
-    set_detail("path (u, v) = (%.3f, %.3f) m, %.0f ticks without a pose", p.predicted_u_m,
-               p.predicted_v_m, static_cast<double>(ik_failures_));
+  if (!pose) {
+    target_qd_.setZero();
+    if (++ik_failures_ < options_.ik_failure_ticks) return std::nullopt;
+    set_detail("path (u, v) = (%.3f, %.3f) m, %d ticks without a pose", path.u(), path.v(),
+               ik_failures_);
     return PhaseEvent::kNoDockingPose;
+  }
+  ik_failures_ = 0;
+  const solver::JointVector rate = (pose->q - target_q_) / dt;
+  // Faster than a joint can move is a branch change or a jump, not the drift: no feed-forward.
+  const bool drift = (rate.cwiseAbs().array() <= velocity_limits_.array()).all();
+  const double a = options_.target_velocity_smoothing;
+  if (drift) {
+    target_qd_ = (1.0 - a) * target_qd_ + a * rate;
   } else {
     target_qd_.setZero();
   }
-  step_toward(target_q_, target_qd_, dt);
+  target_q_ = pose->q;
+  target_s_ = pose->s_m;
+  return std::nullopt;
+}
 
-  // Tracking error: the TCP where the arm is (its joint state, else the command) to the predicted
-  // grasp point.
+// Tracking error, the capture trigger and the grasp timer.
+std::optional<PhaseEvent> DockingController::judge_tracking(Phase phase,
+                                                            const solver::ApproachPath& path,
+                                                            double now_s, double dt) {
+  // The TCP where the arm is (its joint state, else the command) to the predicted grasp point.
   const solver::JointVector& q_arm = joint_copy_valid_ ? joint_copy_.q : cmd_q_;
   const Eigen::Vector3d tcp = chain_.tip_pose(q_arm.data()).p_RT;
   tracking_error_m_ = (tcp - path.point(target_s_)).norm();
-  if (phase == Phase::kServoing && now_s - phase_t0_ >= options_.tracking_error_grace_s &&
-      tracking_error_m_ > tracking_bound_m_) {
-    set_detail("%.3f m > bound %.3f m%.0s", tracking_error_m_, tracking_bound_m_, 0.0);
+  const bool bound_applies =
+      phase == Phase::kDocking || now_s - phase_t0_ >= options_.tracking_error_grace_s;
+  if (bound_applies && tracking_error_m_ > tracking_bound_m_) {
+    set_detail("%.3f m > bound %.3f m", tracking_error_m_, tracking_bound_m_);
     return PhaseEvent::kTrackingErrorExceeded;
   }
-  if (phase == Phase::kDocking && tracking_error_m_ > tracking_bound_m_) {
-    set_detail("%.3f m > bound %.3f m%.0s", tracking_error_m_, tracking_bound_m_, 0.0);
-    return PhaseEvent::kTrackingErrorExceeded;
+  if (phase == Phase::kDocking) {
+    if (now_s - phase_t0_ >= options_.grasp_time_s) return PhaseEvent::kGrasped;
+    return std::nullopt;
   }
-  if (phase == Phase::kServoing) {
-    const bool in_reach = std::abs(p.distance_to_grasp_m) <= options_.capture_range_m &&
-                          tracking_error_m_ <= options_.capture_tolerance_m;
-    capture_held_s_ = in_reach ? capture_held_s_ + dt : 0.0;
-    if (in_reach && capture_held_s_ >= options_.capture_dwell_s) {
-      set_detail("distance %.3f m, tracking error %.4f m, held %.2f s", p.distance_to_grasp_m,
-                 tracking_error_m_, capture_held_s_);
-      return PhaseEvent::kCaptureConditionsHeld;
-    }
-  } else if (now_s - phase_t0_ >= options_.grasp_time_s) {
-    return PhaseEvent::kGrasped;
+  const PathPrediction& p = prediction_;
+  const bool in_reach = std::abs(p.distance_to_grasp_m) <= options_.capture_range_m &&
+                        tracking_error_m_ <= options_.capture_tolerance_m;
+  capture_held_s_ = in_reach ? capture_held_s_ + dt : 0.0;
+  if (in_reach && capture_held_s_ >= options_.capture_dwell_s) {
+    set_detail("distance %.3f m, tracking error %.4f m, held %.2f s", p.distance_to_grasp_m,
+               tracking_error_m_, capture_held_s_);
+    return PhaseEvent::kCaptureConditionsHeld;
   }
   return std::nullopt;
+}
+
+std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double now_s, double dt) {
+  if (const auto event = judge_vehicle(now_s)) {
+    hold(dt);
+    return event;
+  }
+  const solver::ApproachPath path(*run_->direction, prediction_.predicted_u_m,
+                                  prediction_.predicted_v_m, p_DR_);
+  if (const auto event = update_target(path, dt)) {
+    hold(dt);
+    return event;
+  }
+  step_toward(target_q_, target_qd_, dt);
+  return judge_tracking(phase, path, now_s, dt);
 }
 
 void DockingController::tick_fallback(double dt, bool joints_stale) {
@@ -614,9 +641,9 @@ TickResult DockingController::tick_impl(double now_s, Setpoint* out) {
     // Nothing to integrate.
   } else if (is_active(phase) && joints_stale) {
     hold(step_dt);
-    set_detail("newest joint state %.3f s old (joint_state_timeout_s = %.3f)%.0s",
+    set_detail("newest joint state %.3f s old (joint_state_timeout_s = %.3f)",
                joint_copy_valid_ ? now_s - joint_copy_.stamp_s : INFINITY,
-               options_.joint_state_timeout_s, 0.0);
+               options_.joint_state_timeout_s);
     event = PhaseEvent::kJointStatesStale;
   } else if (phase == Phase::kPreparation) {
     event = tick_preparation(now_s, step_dt);

@@ -185,11 +185,16 @@ class DockingController {
   // The condition each phase's tick detected, if any.
   std::optional<PhaseEvent> tick_preparation(double now_s, double dt);
   std::optional<PhaseEvent> tick_servoing(Phase phase, double now_s, double dt);
+  std::optional<PhaseEvent> judge_vehicle(double now_s);
+  std::optional<PhaseEvent> update_target(const solver::ApproachPath& path, double dt);
+  std::optional<PhaseEvent> judge_tracking(Phase phase, const solver::ApproachPath& path,
+                                           double now_s, double dt);
   void tick_fallback(double dt, bool joints_stale);
   void step_toward(const solver::JointVector& q, const solver::JointVector& qd, double dt);
   void hold(double dt);
   void apply_event(std::optional<PhaseEvent> event, std::uint64_t command_epoch_seen);
-  void set_detail(const char* pattern, double a, double b, double c);
+  template <typename... Args>
+  void set_detail(const char* pattern, Args... args);
   void publish_status();
 
   const solver::KinematicChain& chain_;
@@ -259,6 +264,7 @@ class DockingController {
   double preparation_t0_ = 0.0;
   double phase_t0_ = 0.0;
   solver::JointVector target_q_, target_qd_;
+  solver::JointVector velocity_limits_;
   double target_s_ = 0.0;
   int ik_failures_ = 0;
   double capture_held_s_ = 0.0;
