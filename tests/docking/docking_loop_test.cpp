@@ -4,8 +4,10 @@
 #include "dockplan/planner/docking/docking_controller.hpp"
 
 #include <cmath>
+#include <atomic>
 #include <chrono>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <random>
 #include <iostream>
@@ -351,6 +353,83 @@ TEST(DockingLoop, PreparationWithClearanceIsSolvedOnTheWorkerWhileTheTickHolds) 
   EXPECT_GT(held_ticks, 0);
   // The online step follows the plan within a tick of lag; the plan keeps 2 cm.
   EXPECT_GT(least_clearance, solver::kDefaultClearanceM - 0.005);
+}
+
+// The threads of a service: two listeners offering vehicle and joint states, an operator sending
+// commands, the control thread ticking, a status reader; on the wall clock for 1.5 s. Every
+// setpoint keeps the limits and seq increases (run it under -fsanitize=thread for races).
+TEST(DockingLoop, ListenersCommandsAndTheTickRunConcurrently) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  const solver::MotionLimits limits = solver::MotionLimits::FromChain(servo_chain());
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto clock = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::atomic<bool> stop{false};
+  std::mutex arm_mutex;
+  JointStateSample arm;
+  arm.q = home_q();
+  arm.qd = solver::JointVector::Zero(5);
+  SimulatedVehicle vehicle = approach(0.0).vehicle;
+  std::thread vehicle_listener([&] {
+    while (!stop) {
+      const double now = clock();
+      controller.offer_vehicle_state(vehicle.sample(now), now);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  std::thread joint_listener([&] {
+    while (!stop) {
+      JointStateSample js;
+      {
+        const std::lock_guard lock(arm_mutex);
+        js = arm;
+      }
+      js.stamp_s = clock();
+      controller.offer_joint_state(js, js.stamp_s);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  std::thread operator_thread([&] {
+    int k = 0;
+    while (!stop) {
+      switch (k++ % 3) {
+        case 0: controller.start(servo_direction(), clock()); break;
+        case 1: controller.abort(clock()); break;
+        default: controller.reset(clock()); break;
+      }
+      (void)controller.status();
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    }
+  });
+  std::uint64_t last_seq = 0;
+  int setpoints = 0;
+  while (clock() < 1.5) {
+    Setpoint sp;
+    const TickResult r = controller.tick(clock(), &sp);
+    if (r.wrote_setpoint) {
+      ++setpoints;
+      ASSERT_GT(sp.seq, last_seq);
+      last_seq = sp.seq;
+      for (int i = 0; i < 5; ++i) {
+        ASSERT_TRUE(std::isfinite(sp.q[i]) && std::isfinite(sp.qd[i]) && std::isfinite(sp.qdd[i]));
+        ASSERT_GE(sp.q[i], limits.lower[i]);
+        ASSERT_LE(sp.q[i], limits.upper[i]);
+        ASSERT_LE(std::abs(sp.qd[i]), limits.velocity[i] * (1 + 1e-12));
+        ASSERT_LE(std::abs(sp.qdd[i]), limits.acceleration[i] * (1 + 1e-12));
+      }
+      const std::lock_guard lock(arm_mutex);
+      arm.q = sp.q;
+      arm.qd = sp.qd;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  stop = true;
+  vehicle_listener.join();
+  joint_listener.join();
+  operator_thread.join();
+  EXPECT_GT(setpoints, 100);
+  EXPECT_GE(controller.status().changes, 3u);
 }
 
 TEST(DockingLoop, NoSetpointBeforeTheFirstStart) {
