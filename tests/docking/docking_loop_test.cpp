@@ -432,6 +432,29 @@ TEST(DockingLoop, ListenersCommandsAndTheTickRunConcurrently) {
   EXPECT_GE(controller.status().changes, 3u);
 }
 
+// The lateral-speed check must use the metric under the arm's acceleration limits: an analysis of
+// the infinite-acceleration metric is re-scored at construction, to what an acceleration-aware
+// analysis of the same poses says.
+TEST(DockingController, RescoresAnInfiniteAccelerationAnalysis) {
+  planner::Study study = servo_analysis().study;
+  study.acceleration_aware = false;
+  planner::AnalysisOptions analysis_options;
+  analysis_options.threads = 1;
+  const planner::Analysis paper = planner::analyze(servo_chain(), nullptr, study, analysis_options);
+  const DockingController controller(servo_chain(), paper, nullptr, {});
+  EXPECT_TRUE(controller.analysis().study.acceleration_aware);
+  const auto& rescored = controller.analysis().directions[0].metric_mps;
+  const auto& aware = servo_analysis().directions[0].metric_mps;
+  const auto& infinite = paper.directions[0].metric_mps;
+  ASSERT_EQ(rescored.size(), aware.size());
+  double largest_difference = 0.0;
+  for (std::size_t k = 0; k < aware.size(); ++k) {
+    EXPECT_NEAR(rescored[k], aware[k], 1e-12) << "path " << k;
+    largest_difference = std::max(largest_difference, infinite[k] - aware[k]);
+  }
+  EXPECT_GT(largest_difference, 0.01);  // the paper's metric promises more than the arm can do
+}
+
 TEST(DockingLoop, NoSetpointBeforeTheFirstStart) {
   DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
   Setpoint sp;
