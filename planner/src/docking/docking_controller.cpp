@@ -152,6 +152,7 @@ bool DockingController::preparation_solving() const {
 }
 
 DockingController::~DockingController() {
+  const std::lock_guard worker_lock(worker_mutex_);
   if (worker_.joinable()) worker_.join();
 }
 
@@ -257,7 +258,10 @@ CommandOutcome DockingController::start(const solver::ApproachDirection& directi
     ++command_epoch_;
     outcome = {true, std::string(t.reason), phase_};
   }
-  if (worker_.joinable()) worker_.join();  // finished: worker_busy_ was false
+  // The previous worker has finished (worker_busy_ was false); worker_mutex_ keeps two STARTs
+  // racing through reset from touching the thread object at once.
+  const std::lock_guard worker_lock(worker_mutex_);
+  if (worker_.joinable()) worker_.join();
   worker_ = std::thread(&DockingController::run_preparation, this, run, safe_q, q_nominal);
   return outcome;
 }

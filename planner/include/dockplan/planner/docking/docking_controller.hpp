@@ -234,6 +234,7 @@ class DockingController {
   std::unique_ptr<RunSetup> setup_;
 
   // The preparation worker.
+  std::mutex worker_mutex_;
   std::thread worker_;
   std::atomic<bool> worker_busy_{false};
   // The worker publishes its result into published_; the tick swaps it with its own
