@@ -7,6 +7,7 @@
 
 #include "dockplan/planner/docking/docking_controller.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -128,7 +129,9 @@ bool run_episode(const std::vector<std::uint8_t>& actions, std::uint64_t seed, T
       controller.start(unit(rng) < 0.9 ? servo_direction()
                                        : solver::ApproachDirection::FromDegrees(360.0 * unit(rng), 0.0),
                        clock);
-      while (controller.preparation_solving()) std::this_thread::yield();
+      while (controller.preparation_solving()) {
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+      }
     }
     if (a == kAbort) controller.abort(clock);
     if (a == kReset) controller.reset(clock);
