@@ -4,6 +4,7 @@
 #include "dockplan/planner/docking/docking_controller.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <atomic>
 #include <chrono>
 #include <limits>
@@ -72,6 +73,9 @@ struct Scenario {
   // Noisy navigation: DVL-INS states with 1 cm / 1 cm/s noise, plus 1 Hz USBL fixes 0.1 m noisy,
   // 0.3 s late, one in three an outlier 2 m off.
   bool noisy = false;
+  // Only 1 Hz USBL fixes (no DVL-INS): 5 cm noise, 0.3 s late, no velocity.
+  bool usbl_only = false;
+  double start_at_s = 0.0;  // when the operator sends START
   double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
 };
 
@@ -84,9 +88,7 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
   joints.qd = solver::JointVector::Zero(5);
   joints.stamp_s = 0.0;
   EXPECT_TRUE(controller.offer_joint_state(joints, 0.0));
-  const CommandOutcome started = controller.start(servo_direction(), 0.0);
-  EXPECT_TRUE(started.accepted) << started.message;
-  wait_for_preparation(controller);
+  bool started = false;
   bool drifting = false;
   std::mt19937_64 rng(5);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -106,7 +108,16 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       vehicle.drift_from_s = now;
       vehicle.u_rate_mps = scenario.drift_rate_mps;
     }
-    if (k % per_state == 0 && !silent) {
+    if (scenario.usbl_only && k % (10 * per_state) == 0 && !silent && now >= 0.3) {
+      VehicleStateSample fix = vehicle.sample(now - 0.3);
+      fix.source = "usbl";
+      fix.has_velocity = false;
+      for (int i = 0; i < 3; ++i) fix.covariance[static_cast<std::size_t>(i * 7)] = 0.05 * 0.05;
+      fix.p_DV += noise3(0.05);
+      EXPECT_TRUE(controller.offer_vehicle_state(fix, now).accepted());
+      record.last_state_stamp_s = now - 0.3;
+    }
+    if (!scenario.usbl_only && k % per_state == 0 && !silent) {
       VehicleStateSample sample = vehicle.sample(now);
       if (scenario.noisy) {
         sample.p_DV += noise3(0.01);
@@ -129,12 +140,24 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       joints.stamp_s = now;
       EXPECT_TRUE(controller.offer_joint_state(joints, now));
     }
+    if (!started && now >= scenario.start_at_s) {
+      const CommandOutcome outcome = controller.start(servo_direction(), now);
+      EXPECT_TRUE(outcome.accepted) << outcome.message;
+      wait_for_preparation(controller);
+      started = true;
+    }
     Setpoint setpoint;
     const TickResult result = controller.tick(now, &setpoint);
-    EXPECT_TRUE(result.wrote_setpoint);
+    EXPECT_EQ(result.wrote_setpoint, started);
+    if (!started) continue;
     joints.q = setpoint.q;
     joints.qd = setpoint.qd;
     const StatusSnapshot status = controller.status();
+    if (std::getenv("DOCKPLAN_TRACE") && k % 10 == 0) {
+      std::cout << now << " " << to_string(result.phase) << " d " << status.distance_to_grasp_m
+                << " e " << status.tracking_error_m << " lat " << status.lateral_speed_mps
+                << " ttc " << status.time_to_capture_s << "\n";
+    }
     if (result.phase == Phase::kServoing && record.servo_start_s == kInf) record.servo_start_s = now;
     if (result.phase == Phase::kFallback && record.fallback_s == kInf) {
       record.fallback_s = now;
@@ -205,6 +228,34 @@ TEST(DockingLoop, DocksWithNoisyNavigationLateFixesAndOutliers) {
   EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
                                            << r.fallback_reason;
   EXPECT_GT(controller.status().gated_samples, 0u);
+}
+
+// Position-only 1 Hz fixes (5 cm, 0.3 s late) dock only when configured for them: the state
+// timeout above the fix period plus its latency, process noise for a slowly changing current, and
+// a tracking bound and capture tolerance that cover the prediction's jump at each fix (velocity
+// error ~0.03 m/s times 2-4 s to capture: 0.1-0.25 m; measured with the defaults this falls back
+// on the tracking error, and a current setting in during SERVOING is not caught at all).
+TEST(DockingLoop, DocksOnOneHertzUsblFixesAlone) {
+  ControllerOptions options;
+  options.state_timeout_s = 1.5;
+  options.estimator.acceleration_psd = 0.001;
+  options.tracking_error_bound_m = 0.3;
+  options.capture_range_m = 0.1;
+  options.capture_tolerance_m = 0.05;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  // A steady current the filter has seen for 10 fixes before START.
+  Scenario s = approach(-0.1);
+  s.start_at_s = 10.0;
+  s.vehicle.s0_m -= 0.5 * s.start_at_s;
+  s.vehicle.u0_m = -0.1 - 0.5 * metric_at(-0.1, 0.0) * (s.start_at_s + 1.0);
+  s.vehicle.drift_from_s = 0.0;
+  s.vehicle.u_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.drift_within_m = -kInf;  // drifting all along, not from SERVOING on
+  s.usbl_only = true;
+  s.duration_s = 30.0;
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
 }
 
 TEST(DockingLoop, FallsBackOnLateralSpeedAtTwiceTheMetricBeforeTheTrackingErrorExceedsDth) {
