@@ -506,6 +506,29 @@ TEST(DockingController, RescoresAnInfiniteAccelerationAnalysis) {
   EXPECT_GT(largest_difference, 0.01);  // the paper's metric promises more than the arm can do
 }
 
+TEST(DockingController, RejectsBadOptionsByName) {
+  const auto message = [](ControllerOptions options) {
+    try {
+      DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  ControllerOptions o;
+  o.rate_hz = 0.0;
+  EXPECT_EQ(message(o), "ControllerOptions::rate_hz = 0: must be finite and > 0");
+  o = {};
+  o.lateral_speed_margin = 1.5;
+  EXPECT_EQ(message(o), "ControllerOptions::lateral_speed_margin = 1.5: must be in [0, 1)");
+  o = {};
+  o.state_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(message(o), "ControllerOptions::state_timeout_s = nan: must be finite and > 0");
+  o = {};
+  o.estimator.gate_chi2 = -1.0;
+  EXPECT_NE(message(o).find("gate_chi2"), std::string::npos);
+}
+
 TEST(DockingLoop, NoSetpointBeforeTheFirstStart) {
   DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
   Setpoint sp;
