@@ -76,6 +76,7 @@ struct Scenario {
   // Only 1 Hz USBL fixes (no DVL-INS): 5 cm noise, 0.3 s late, no velocity.
   bool usbl_only = false;
   double start_at_s = 0.0;  // when the operator sends START
+  bool arm_stalls_in_servoing = false;  // the joint states stop following the setpoints
   double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
 };
 
@@ -150,8 +151,10 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
     const TickResult result = controller.tick(now, &setpoint);
     EXPECT_EQ(result.wrote_setpoint, started);
     if (!started) continue;
-    joints.q = setpoint.q;
-    joints.qd = setpoint.qd;
+    if (!(scenario.arm_stalls_in_servoing && now >= record.servo_start_s)) {
+      joints.q = setpoint.q;
+      joints.qd = setpoint.qd;
+    }
     const StatusSnapshot status = controller.status();
     if (std::getenv("DOCKPLAN_TRACE") && k % 10 == 0) {
       std::cout << now << " " << to_string(result.phase) << " d " << status.distance_to_grasp_m
@@ -281,6 +284,38 @@ TEST(DockingLoop, FallsBackOnLateralSpeedKnownBeforeServoing) {
   EXPECT_NE(r.fallback_reason.find("lateral speed exceeds m(P)"), std::string::npos)
       << r.fallback_reason;
   EXPECT_LE(r.fallback_s, r.servo_start_s + kDt);
+}
+
+// A hovering vehicle (time to capture at its bound, 10 s) drifting just below the allowed speed:
+// its current path is in Q but the predicted one is out of the arm's reach.
+TEST(DockingLoop, FallsBackWhenThePredictedPathHasNoDockingPose) {
+  ControllerOptions options;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.1);
+  s.vehicle.approach_speed_mps = 0.0;
+  s.vehicle.drift_from_s = 0.0;
+  s.vehicle.u_rate_mps = 0.8 * metric_at(0.0, 0.0);
+  s.drift_within_m = -kInf;
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("no docking pose on the predicted path"), std::string::npos)
+      << r.fallback_reason;
+}
+
+// The arm stops following its setpoints (a stalled joint): the tracking error, measured from the
+// joint states, grows past d_th once the vehicle drifts away, after the grace period.
+TEST(DockingLoop, FallsBackWhenTheTrackingErrorExceedsItsBound) {
+  ControllerOptions options;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.2);
+  s.vehicle.s0_m -= 3.0;  // 12 s to capture: time to drift
+  s.drift_rate_mps = 0.5 * metric_at(0.0, 0.0);
+  s.arm_stalls_in_servoing = true;
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("tracking error exceeds its bound"), std::string::npos)
+      << r.fallback_reason;
+  EXPECT_GE(r.fallback_s, r.servo_start_s + options.tracking_error_grace_s);
 }
 
 TEST(DockingLoop, AVehicleWhoseStateStopsFallsBackWithinTheTimeoutPlusOneTick) {
