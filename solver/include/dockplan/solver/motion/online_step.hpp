@@ -58,7 +58,8 @@ struct OnlineStepOptions {
 };
 
 /// The online step for one chain's limits. Holds the limits (copied once) and the last output,
-/// nothing else; update() never allocates and never throws.
+/// nothing else; update() never allocates and never throws. Jerk limits (MotionLimits::jerk) are
+/// not applied yet: accelerations may switch between ±amax from one cycle to the next.
 class OnlineStep {
  public:
   /// nominal_dt_s: the control period, s (> 0). Throws std::invalid_argument for a non-positive
