@@ -124,7 +124,14 @@ struct TickResult {
   solver::OnlineResult step = solver::OnlineResult::kWorking;
 };
 
-/// The docking controller. The lateral-speed check compares the filter's lateral speed
+/// The docking controller. How a node drives it:
+///   listener threads:  controller.offer_vehicle_state(sample, now());  // AuvState → sample
+///                      controller.offer_joint_state(joints, now());     // JointState → sample
+///   command service:   reply with controller.start(direction, now()) / abort / reset
+///   control thread:    every 1/rate_hz: if (controller.tick(now(), &sp).wrote_setpoint) publish sp;
+///                      publish controller.status() when TickResult::phase_changed (and at the
+///                      status rate).
+/// The lateral-speed check compares the filter's lateral speed
 /// |(u̇, v̇)| with m(P) of the vehicle's current grid path under the arm's acceleration limits:
 /// when the analysis's study is not acceleration_aware, the constructor re-scores its poses
 /// with rest-to-rest transfer times (evaluate_direction), so Q, the optimal paths and the
