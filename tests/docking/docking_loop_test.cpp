@@ -4,7 +4,13 @@
 #include "dockplan/planner/docking/docking_controller.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <atomic>
+#include <chrono>
 #include <limits>
+#include <mutex>
+#include <numbers>
+#include <random>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -64,6 +70,14 @@ struct Scenario {
   double drift_within_m = kInf;  // start drifting this far before the grasp point (kInf: at once)
   double silent_after_servo_s = kInf;  // the vehicle's states stop this long into SERVOING
   double duration_s = 20.0;
+  // Noisy navigation: DVL-INS states with 1 cm / 1 cm/s noise, plus 1 Hz USBL fixes 0.1 m noisy,
+  // 0.3 s late, one in three an outlier 2 m off.
+  bool noisy = false;
+  // Only 1 Hz USBL fixes (no DVL-INS): 5 cm noise, 0.3 s late, no velocity.
+  bool usbl_only = false;
+  double start_at_s = 0.0;  // when the operator sends START
+  bool arm_stalls_in_servoing = false;  // the joint states stop following the setpoints
+  double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
 };
 
 LoopRecord run_loop(DockingController& controller, Scenario scenario) {
@@ -75,12 +89,18 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
   joints.qd = solver::JointVector::Zero(5);
   joints.stamp_s = 0.0;
   EXPECT_TRUE(controller.offer_joint_state(joints, 0.0));
-  const CommandOutcome started = controller.start(servo_direction(), 0.0);
-  EXPECT_TRUE(started.accepted) << started.message;
-  wait_for_preparation(controller);
+  bool started = false;
   bool drifting = false;
-  for (int k = 0; k * kDt <= scenario.duration_s; ++k) {
-    const double now = k * kDt;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const auto noise3 = [&](double sigma) {
+    return Eigen::Vector3d(sigma * gauss(rng), sigma * gauss(rng), sigma * gauss(rng));
+  };
+  int usbl_fixes = 0;
+  const double dt = scenario.dt_s;
+  const int per_state = static_cast<int>(std::lround(0.1 / dt));  // 10 Hz navigation
+  for (int k = 0; k * dt <= scenario.duration_s; ++k) {
+    const double now = k * dt;
     const bool silent = now >= record.servo_start_s + scenario.silent_after_servo_s;
     if (!drifting && now >= record.servo_start_s &&
         s_grasp - (vehicle.s0_m + vehicle.approach_speed_mps * now) <= scenario.drift_within_m) {
@@ -89,21 +109,58 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       vehicle.drift_from_s = now;
       vehicle.u_rate_mps = scenario.drift_rate_mps;
     }
-    if (k % 10 == 0 && !silent) {
-      const IntakeResult r = controller.offer_vehicle_state(vehicle.sample(now), now);
+    if (scenario.usbl_only && k % (10 * per_state) == 0 && !silent && now >= 0.3) {
+      VehicleStateSample fix = vehicle.sample(now - 0.3);
+      fix.source = "usbl";
+      fix.has_velocity = false;
+      for (int i = 0; i < 3; ++i) fix.covariance[static_cast<std::size_t>(i * 7)] = 0.05 * 0.05;
+      fix.p_DV += noise3(0.05);
+      EXPECT_TRUE(controller.offer_vehicle_state(fix, now).accepted());
+      record.last_state_stamp_s = now - 0.3;
+    }
+    if (!scenario.usbl_only && k % per_state == 0 && !silent) {
+      VehicleStateSample sample = vehicle.sample(now);
+      if (scenario.noisy) {
+        sample.p_DV += noise3(0.01);
+        sample.v_DV_mps += noise3(0.01);
+      }
+      const IntakeResult r = controller.offer_vehicle_state(sample, now);
       EXPECT_TRUE(r.accepted()) << r.message;
       record.last_state_stamp_s = now;
+    }
+    if (scenario.noisy && k % (10 * per_state) == 3 * per_state && !silent) {
+      VehicleStateSample fix = vehicle.sample(now - 0.3);
+      fix.source = "usbl";
+      fix.has_velocity = false;
+      for (int i = 0; i < 3; ++i) fix.covariance[static_cast<std::size_t>(i * 7)] = 0.1 * 0.1;
+      fix.p_DV += noise3(0.1);
+      if (++usbl_fixes % 3 == 0) fix.p_DV.y() += 2.0;
+      EXPECT_TRUE(controller.offer_vehicle_state(fix, now).accepted());
     }
     if (k > 0) {
       joints.stamp_s = now;
       EXPECT_TRUE(controller.offer_joint_state(joints, now));
     }
+    if (!started && now >= scenario.start_at_s) {
+      const CommandOutcome outcome = controller.start(servo_direction(), now);
+      EXPECT_TRUE(outcome.accepted) << outcome.message;
+      wait_for_preparation(controller);
+      started = true;
+    }
     Setpoint setpoint;
     const TickResult result = controller.tick(now, &setpoint);
-    EXPECT_TRUE(result.wrote_setpoint);
-    joints.q = setpoint.q;
-    joints.qd = setpoint.qd;
+    EXPECT_EQ(result.wrote_setpoint, started);
+    if (!started) continue;
+    if (!(scenario.arm_stalls_in_servoing && now >= record.servo_start_s)) {
+      joints.q = setpoint.q;
+      joints.qd = setpoint.qd;
+    }
     const StatusSnapshot status = controller.status();
+    if (std::getenv("DOCKPLAN_TRACE") && k % 10 == 0) {
+      std::cout << now << " " << to_string(result.phase) << " d " << status.distance_to_grasp_m
+                << " e " << status.tracking_error_m << " lat " << status.lateral_speed_mps
+                << " ttc " << status.time_to_capture_s << "\n";
+    }
     if (result.phase == Phase::kServoing && record.servo_start_s == kInf) record.servo_start_s = now;
     if (result.phase == Phase::kFallback && record.fallback_s == kInf) {
       record.fallback_s = now;
@@ -153,6 +210,57 @@ TEST(DockingLoop, DocksAVehicleDriftingAtHalfTheMetric) {
   EXPECT_GE(status.changes, 4u);  // PREPARATION, SERVOING, DOCKING, DOCKED
 }
 
+TEST(DockingLoop, DocksAtOneKilohertz) {
+  ControllerOptions options;
+  options.rate_hz = 1000.0;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.dt_s = 0.001;
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+}
+
+TEST(DockingLoop, DocksWithNoisyNavigationLateFixesAndOutliers) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.noisy = true;
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+  EXPECT_GT(controller.status().gated_samples, 0u);
+}
+
+// Position-only 1 Hz fixes (5 cm, 0.3 s late) dock only when configured for them: the state
+// timeout above the fix period plus its latency, process noise for a slowly changing current, and
+// a tracking bound and capture tolerance that cover the prediction's jump at each fix (velocity
+// error ~0.03 m/s times 2-4 s to capture: 0.1-0.25 m; measured with the defaults this falls back
+// on the tracking error, and a current setting in during SERVOING is not caught at all).
+TEST(DockingLoop, DocksOnOneHertzUsblFixesAlone) {
+  ControllerOptions options;
+  options.state_timeout_s = 1.5;
+  options.estimator.acceleration_psd = 0.001;
+  options.tracking_error_bound_m = 0.3;
+  options.capture_range_m = 0.1;
+  options.capture_tolerance_m = 0.05;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  // A steady current the filter has seen for 10 fixes before START.
+  Scenario s = approach(-0.1);
+  s.start_at_s = 10.0;
+  s.vehicle.s0_m -= 0.5 * s.start_at_s;
+  s.vehicle.u0_m = -0.1 - 0.5 * metric_at(-0.1, 0.0) * (s.start_at_s + 1.0);
+  s.vehicle.drift_from_s = 0.0;
+  s.vehicle.u_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.drift_within_m = -kInf;  // drifting all along, not from SERVOING on
+  s.usbl_only = true;
+  s.duration_s = 30.0;
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+}
+
 TEST(DockingLoop, FallsBackOnLateralSpeedAtTwiceTheMetricBeforeTheTrackingErrorExceedsDth) {
   DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
   Scenario s = approach(0.0);
@@ -178,6 +286,38 @@ TEST(DockingLoop, FallsBackOnLateralSpeedKnownBeforeServoing) {
   EXPECT_LE(r.fallback_s, r.servo_start_s + kDt);
 }
 
+// A hovering vehicle (time to capture at its bound, 10 s) drifting just below the allowed speed:
+// its current path is in Q but the predicted one is out of the arm's reach.
+TEST(DockingLoop, FallsBackWhenThePredictedPathHasNoDockingPose) {
+  ControllerOptions options;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.1);
+  s.vehicle.approach_speed_mps = 0.0;
+  s.vehicle.drift_from_s = 0.0;
+  s.vehicle.u_rate_mps = 0.8 * metric_at(0.0, 0.0);
+  s.drift_within_m = -kInf;
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("no docking pose on the predicted path"), std::string::npos)
+      << r.fallback_reason;
+}
+
+// The arm stops following its setpoints (a stalled joint): the tracking error, measured from the
+// joint states, grows past d_th once the vehicle drifts away, after the grace period.
+TEST(DockingLoop, FallsBackWhenTheTrackingErrorExceedsItsBound) {
+  ControllerOptions options;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.2);
+  s.vehicle.s0_m -= 3.0;  // 12 s to capture: time to drift
+  s.drift_rate_mps = 0.5 * metric_at(0.0, 0.0);
+  s.arm_stalls_in_servoing = true;
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("tracking error exceeds its bound"), std::string::npos)
+      << r.fallback_reason;
+  EXPECT_GE(r.fallback_s, r.servo_start_s + options.tracking_error_grace_s);
+}
+
 TEST(DockingLoop, AVehicleWhoseStateStopsFallsBackWithinTheTimeoutPlusOneTick) {
   ControllerOptions options;
   DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
@@ -186,7 +326,7 @@ TEST(DockingLoop, AVehicleWhoseStateStopsFallsBackWithinTheTimeoutPlusOneTick) {
   const LoopRecord r = run_loop(controller, s);
   ASSERT_EQ(r.final_phase, Phase::kFallback);
   EXPECT_NE(r.fallback_reason.find("vehicle state stale"), std::string::npos) << r.fallback_reason;
-  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s + kDt + 1e-9);
+  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s + s.dt_s + 1e-9);
   EXPECT_GT(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s - 1e-9);
 }
 
@@ -246,6 +386,182 @@ TEST(DockingLoop, StartRefusesAnUncoveredDirectionAndAStartWithoutJointStates) {
   const CommandOutcome again = controller.start(servo_direction(), 0.0);
   EXPECT_FALSE(again.accepted);
   EXPECT_EQ(again.message, "refused: START while PREPARATION: a docking is in progress (ABORT first)");
+}
+
+// With a clearance model the preparation motion is Ipopt's, solved on the worker while the tick
+// holds the arm where it is (wall time passes: ticks are paced at 1 ms of real time here).
+TEST(DockingLoop, PreparationWithClearanceIsSolvedOnTheWorkerWhileTheTickHolds) {
+  const std::string urdf = std::string(DOCKPLAN_SOURCE_DIR) + "/models/reference_5dof.urdf";
+  const solver::ClearanceModel clearance = solver::ClearanceModel::Load(servo_chain(), urdf);
+  ControllerOptions options;
+  options.preparation.predefined_waypoints = solver::read_predefined_waypoints(
+      solver::default_preparation_file(urdf), servo_chain());
+  DockingController controller(servo_chain(), servo_analysis(), &clearance, options);
+  const double deg = std::numbers::pi / 180.0;
+  JointStateSample joints;
+  joints.q = solver::JointVector(5);
+  joints.q << 0.0, 80.0 * deg, -150.0 * deg, 0.0, 0.0;  // home: stowed against the DS
+  const solver::JointVector home = joints.q;
+  ASSERT_TRUE(controller.offer_joint_state(joints, 0.0));
+  ASSERT_TRUE(controller.start(servo_direction(), 0.0).accepted);
+  SimulatedVehicle hovering;
+  hovering.s0_m = servo_nominal().s_m - 3.0;
+  hovering.approach_speed_mps = 0.0;
+  hovering.drift_from_s = kInf;
+  int held_ticks = 0;
+  bool servoing = false;
+  double least_clearance = kInf;
+  for (int k = 0; k < 20000 && !servoing; ++k) {
+    const double now = k * kDt;
+    if (k % 10 == 0) controller.offer_vehicle_state(hovering.sample(now), now);
+    if (k > 0) {
+      joints.stamp_s = now;
+      controller.offer_joint_state(joints, now);
+    }
+    const bool solving = controller.preparation_solving();
+    Setpoint sp;
+    const TickResult r = controller.tick(now, &sp);
+    ASSERT_NE(r.phase, Phase::kFallback) << controller.status().reason;
+    if (solving) {
+      ++held_ticks;
+      ASSERT_LT((sp.q - home).cwiseAbs().maxCoeff(), 1e-12);
+      // Pace simulated time to wall time while Ipopt runs, as a service's clock would.
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    least_clearance = std::min(least_clearance, clearance.min_clearance(sp.q.data()));
+    joints.q = sp.q;
+    joints.qd = sp.qd;
+    servoing = r.phase == Phase::kServoing;
+  }
+  EXPECT_TRUE(servoing) << controller.status().reason;
+  std::cout << held_ticks << " ticks held while the worker solved; least clearance of the "
+            << "commanded motion " << least_clearance << " m\n";
+  EXPECT_GT(held_ticks, 0);
+  // The online step follows the plan within a tick of lag; the plan keeps 2 cm.
+  EXPECT_GT(least_clearance, solver::kDefaultClearanceM - 0.005);
+}
+
+// The threads of a service: two listeners offering vehicle and joint states, an operator sending
+// commands, the control thread ticking, a status reader; on the wall clock for 1.5 s. Every
+// setpoint keeps the limits and seq increases (run it under -fsanitize=thread for races).
+TEST(DockingLoop, ListenersCommandsAndTheTickRunConcurrently) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  const solver::MotionLimits limits = solver::MotionLimits::FromChain(servo_chain());
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto clock = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::atomic<bool> stop{false};
+  std::mutex arm_mutex;
+  JointStateSample arm;
+  arm.q = home_q();
+  arm.qd = solver::JointVector::Zero(5);
+  SimulatedVehicle vehicle = approach(0.0).vehicle;
+  std::thread vehicle_listener([&] {
+    while (!stop) {
+      const double now = clock();
+      controller.offer_vehicle_state(vehicle.sample(now), now);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  std::thread joint_listener([&] {
+    while (!stop) {
+      JointStateSample js;
+      {
+        const std::lock_guard lock(arm_mutex);
+        js = arm;
+      }
+      js.stamp_s = clock();
+      controller.offer_joint_state(js, js.stamp_s);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  std::thread operator_thread([&] {
+    int k = 0;
+    while (!stop) {
+      switch (k++ % 3) {
+        case 0: controller.start(servo_direction(), clock()); break;
+        case 1: controller.abort(clock()); break;
+        default: controller.reset(clock()); break;
+      }
+      (void)controller.status();
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    }
+  });
+  std::uint64_t last_seq = 0;
+  int setpoints = 0;
+  while (clock() < 1.5) {
+    Setpoint sp;
+    const TickResult r = controller.tick(clock(), &sp);
+    if (r.wrote_setpoint) {
+      ++setpoints;
+      ASSERT_GT(sp.seq, last_seq);
+      last_seq = sp.seq;
+      for (int i = 0; i < 5; ++i) {
+        ASSERT_TRUE(std::isfinite(sp.q[i]) && std::isfinite(sp.qd[i]) && std::isfinite(sp.qdd[i]));
+        ASSERT_GE(sp.q[i], limits.lower[i]);
+        ASSERT_LE(sp.q[i], limits.upper[i]);
+        ASSERT_LE(std::abs(sp.qd[i]), limits.velocity[i] * (1 + 1e-12));
+        ASSERT_LE(std::abs(sp.qdd[i]), limits.acceleration[i] * (1 + 1e-12));
+      }
+      const std::lock_guard lock(arm_mutex);
+      arm.q = sp.q;
+      arm.qd = sp.qd;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  stop = true;
+  vehicle_listener.join();
+  joint_listener.join();
+  operator_thread.join();
+  EXPECT_GT(setpoints, 100);
+  EXPECT_GE(controller.status().changes, 3u);
+}
+
+// The lateral-speed check must use the metric under the arm's acceleration limits: an analysis of
+// the infinite-acceleration metric is re-scored at construction, to what an acceleration-aware
+// analysis of the same poses says.
+TEST(DockingController, RescoresAnInfiniteAccelerationAnalysis) {
+  planner::Study study = servo_analysis().study;
+  study.acceleration_aware = false;
+  planner::AnalysisOptions analysis_options;
+  analysis_options.threads = 1;
+  const planner::Analysis paper = planner::analyze(servo_chain(), nullptr, study, analysis_options);
+  const DockingController controller(servo_chain(), paper, nullptr, {});
+  EXPECT_TRUE(controller.analysis().study.acceleration_aware);
+  const auto& rescored = controller.analysis().directions[0].metric_mps;
+  const auto& aware = servo_analysis().directions[0].metric_mps;
+  const auto& infinite = paper.directions[0].metric_mps;
+  ASSERT_EQ(rescored.size(), aware.size());
+  double largest_difference = 0.0;
+  for (std::size_t k = 0; k < aware.size(); ++k) {
+    EXPECT_NEAR(rescored[k], aware[k], 1e-12) << "path " << k;
+    largest_difference = std::max(largest_difference, infinite[k] - aware[k]);
+  }
+  EXPECT_GT(largest_difference, 0.01);  // the paper's metric promises more than the arm can do
+}
+
+TEST(DockingController, RejectsBadOptionsByName) {
+  const auto message = [](ControllerOptions options) {
+    try {
+      DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  ControllerOptions o;
+  o.rate_hz = 0.0;
+  EXPECT_EQ(message(o), "ControllerOptions::rate_hz = 0: must be finite and > 0");
+  o = {};
+  o.lateral_speed_margin = 1.5;
+  EXPECT_EQ(message(o), "ControllerOptions::lateral_speed_margin = 1.5: must be in [0, 1)");
+  o = {};
+  o.state_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(message(o), "ControllerOptions::state_timeout_s = nan: must be finite and > 0");
+  o = {};
+  o.estimator.gate_chi2 = -1.0;
+  EXPECT_NE(message(o).find("gate_chi2"), std::string::npos);
 }
 
 TEST(DockingLoop, NoSetpointBeforeTheFirstStart) {

@@ -127,7 +127,14 @@ struct TickResult {
   solver::OnlineResult step = solver::OnlineResult::kWorking;
 };
 
-/// The docking controller. The lateral-speed check compares the filter's lateral speed
+/// The docking controller. How a node drives it:
+///   listener threads:  controller.offer_vehicle_state(sample, now());  // AuvState → sample
+///                      controller.offer_joint_state(joints, now());     // JointState → sample
+///   command service:   reply with controller.start(direction, now()) / abort / reset
+///   control thread:    every 1/rate_hz: if (controller.tick(now(), &sp).wrote_setpoint) publish sp;
+///                      publish controller.status() when TickResult::phase_changed (and at the
+///                      status rate).
+/// The lateral-speed check compares the filter's lateral speed
 /// |(u̇, v̇)| with m(P) of the vehicle's current grid path under the arm's acceleration limits:
 /// when the analysis's study is not acceleration_aware, the constructor re-scores its poses
 /// with rest-to-rest transfer times (evaluate_direction), so Q, the optimal paths and the
@@ -188,11 +195,16 @@ class DockingController {
   // The condition each phase's tick detected, if any.
   std::optional<PhaseEvent> tick_preparation(double now_s, double dt);
   std::optional<PhaseEvent> tick_servoing(Phase phase, double now_s, double dt);
-  void tick_fallback(double dt);
+  std::optional<PhaseEvent> judge_vehicle(double now_s);
+  std::optional<PhaseEvent> update_target(const solver::ApproachPath& path, double dt);
+  std::optional<PhaseEvent> judge_tracking(Phase phase, const solver::ApproachPath& path,
+                                           double now_s, double dt);
+  void tick_fallback(double dt, bool joints_stale);
   void step_toward(const solver::JointVector& q, const solver::JointVector& qd, double dt);
   void hold(double dt);
   void apply_event(std::optional<PhaseEvent> event, std::uint64_t command_epoch_seen);
-  void set_detail(const char* pattern, double a, double b, double c);
+  template <typename... Args>
+  void set_detail(const char* pattern, Args... args);
   void publish_status();
 
   const solver::KinematicChain& chain_;
@@ -232,6 +244,7 @@ class DockingController {
   std::unique_ptr<RunSetup> setup_;
 
   // The preparation worker.
+  std::mutex worker_mutex_;
   std::thread worker_;
   std::atomic<bool> worker_busy_{false};
   // The worker publishes its result into published_; the tick swaps it with its own
@@ -262,6 +275,7 @@ class DockingController {
   double preparation_t0_ = 0.0;
   double phase_t0_ = 0.0;
   solver::JointVector target_q_, target_qd_;
+  solver::JointVector velocity_limits_;
   double target_s_ = 0.0;
   int ik_failures_ = 0;
   double capture_held_s_ = 0.0;
