@@ -117,5 +117,22 @@ TEST(JointSetpointTest, PreparedMessageIsFilledWithoutResizing) {
   EXPECT_EQ(transport::PhaseName(42), "UNKNOWN(42)");
 }
 
+TEST(DockingStatusTest, TheReasonNamesRejectedVehicleStates) {
+  docking::StatusSnapshot status;
+  status.phase = docking::Phase::kServoing;
+  status.reason = "preparation done";
+  status.lateral_speed_mps = 0.05;
+  msg::DockingStatus message;
+  transport::ToDockingStatus(status, &message);
+  EXPECT_EQ(message.reason(), "preparation done");
+  EXPECT_EQ(message.phase(), 2);
+  EXPECT_EQ(message.lateral_speed_mps(), 0.05);
+  status.rejected_samples = 3;
+  status.last_rejection = "covariance[7] = -0.1: diagonal must be >= 0";
+  transport::ToDockingStatus(status, &message);
+  EXPECT_EQ(message.reason(), "preparation done; 3 AuvState samples rejected, the last: covariance[7] = -0.1: diagonal must be >= 0");
+  EXPECT_EQ(message.rejected_samples(), 3u);
+}
+
 }  // namespace
 }  // namespace dockplan

@@ -139,7 +139,12 @@ std::string PhaseName(std::uint8_t phase) {
 
 void ToDockingStatus(const docking::StatusSnapshot& status, msg::DockingStatus* message) {
   message->phase(ToWire(status.phase));
-  message->reason(status.reason);
+  if (status.last_rejection.empty()) {
+    message->reason(status.reason);
+  } else {  // issue 9: a rejected sample is counted and named in the status reason
+    message->reason(status.reason + "; " + std::to_string(status.rejected_samples) +
+                    " AuvState samples rejected, the last: " + status.last_rejection);
+  }
   message->tracking_error_m(status.tracking_error_m);
   message->in_guaranteed_region(status.in_guaranteed_region);
   message->heading_rad(status.heading_rad);

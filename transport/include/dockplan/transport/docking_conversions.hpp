@@ -50,7 +50,8 @@ void PrepareJointSetpoint(const std::vector<std::string>& names, msg::JointSetpo
 /// Copies setpoint into a message prepared for the same chain.
 void FillJointSetpoint(const planner::docking::Setpoint& setpoint, msg::JointSetpoint* message);
 
-/// Status → message (model_sha256 is the caller's: the analysis's provenance).
+/// Status → message (model_sha256 is the caller's: the analysis's provenance). Once a vehicle
+/// state has been rejected, the reason also names the count and the last rejection.
 void ToDockingStatus(const planner::docking::StatusSnapshot& status, msg::DockingStatus* message);
 
 std::uint8_t ToWire(planner::docking::Phase phase);
