@@ -12,8 +12,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-option(DOCKPLAN_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(DOCKPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Off by default: the main job (scripts/run.sh) builds only the executable; scripts/test.sh turns
+# both on.
+option(DOCKPLAN_BUILD_TESTS "Build the GoogleTest suites" OFF)
+option(DOCKPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DockplanDependencies)

@@ -27,5 +27,17 @@ echo "install-deps: installing ${missing[*]}"
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Another apt (an unattended upgrade, a second shell) holds the dpkg lock: wait for it, bounded,
+# and say so, instead of failing at once with "Could not get lock".
+apt_options=(-o DPkg::Lock::Timeout=600)
+locks=(/var/lib/dpkg/lock-frontend /var/lib/dpkg/lock /var/lib/apt/lists/lock)
+if command -v fuser >/dev/null 2>&1; then
+  waited=0
+  while fuser "${locks[@]}" >/dev/null 2>&1 && [ "$waited" -lt 600 ]; do
+    [ "$waited" -eq 0 ] && echo "install-deps: another apt/dpkg is running; waiting for its lock (up to 10 min)"
+    sleep 5
+    waited=$((waited + 5))
+  done
+fi
+$SUDO apt-get "${apt_options[@]}" update -qq
+$SUDO apt-get "${apt_options[@]}" install -y -qq --no-install-recommends "${missing[@]}"

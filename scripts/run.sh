@@ -4,5 +4,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
-./build/apps/dockplan analyze
-cat dockplan-out/summary.txt
+./build/apps/dockplan analyze   # prints the summary (also in dockplan-out/summary.txt)
