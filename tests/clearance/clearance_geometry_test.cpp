@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -119,6 +120,57 @@ TEST(ClearanceModel, GripperFoldedBackOntoTheUpperArmIsASelfCollision) {
       EXPECT_TRUE(m.pairs()[static_cast<std::size_t>(p.pair)].self);
     }
   }
+}
+
+// Issue 11: an iterate of Ipopt's constrained solve of `dockplan ik --heading 180 --pitch 0
+// --offset 0 0.1 --mode axis` (the gripper pressed into the DS wall). libccd's EPA asserted on it
+// (SIGABRT) inside FCL's signed distance; now the penetration is measured, no abort.
+TEST(ClearanceModel, PenetrationThatAbortedInLibccdEpaIsMeasured) {
+  const std::vector<double> q{-1.5707506844502783, -0.47790496359101514, -2.6179774346025306,
+                              1.5708420190081112, 0.26541823455770797};
+  const auto& m = reference_clearance();
+  const auto d = distances(q);
+  ClearancePair which;
+  const double least = m.min_clearance(q.data(), &which);
+  EXPECT_TRUE(std::isfinite(least));
+  EXPECT_LT(least, 0.0);
+  EXPECT_FALSE(m.is_clear(q.data(), 0.0));
+  for (const PairDistance& p : d) {
+    EXPECT_TRUE(std::isfinite(p.distance_m));
+    EXPECT_NEAR(p.n_R.norm(), 1.0, 1e-9);
+  }
+}
+
+// Penetrating configurations drawn around the one above and over the whole joint box: every
+// query returns a finite signed distance with witness points that agree with it.
+TEST(ClearanceModel, RandomPenetrationsNeverAbort) {
+  const auto& m = reference_clearance();
+  const solver::KinematicChain& chain = testing::reference_chain();
+  std::mt19937_64 rng(1327);
+  std::normal_distribution<double> jitter(0.0, 0.05);
+  const JointVector centre =
+      (JointVector(5) << -1.5707506844502783, -0.47790496359101514, -2.6179774346025306,
+       1.5708420190081112, 0.26541823455770797).finished();
+  std::vector<PairDistance> all;
+  int penetrating = 0;
+  const auto random_q = random_configurations(2000, 1328);
+  for (int k = 0; k < 4000; ++k) {
+    JointVector q = random_q[static_cast<std::size_t>(k / 2)];
+    if (k % 2 == 0) {
+      for (int i = 0; i < chain.dof(); ++i) q[i] = centre[i] + jitter(rng);
+    }
+    m.pair_distances(q.data(), &all);
+    for (const PairDistance& p : all) {
+      ASSERT_TRUE(std::isfinite(p.distance_m)) << k;
+      if (p.distance_m < 0.0) {
+        ++penetrating;
+        if (!p.depth_estimated) {
+          EXPECT_LT((p.p_a_R - p.p_b_R - p.distance_m * p.n_R).norm(), 1e-7) << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(penetrating, 200);
 }
 
 TEST(ClearanceModel, IsClearAgreesWithMinClearance) {

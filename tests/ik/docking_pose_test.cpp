@@ -180,6 +180,47 @@ TEST(DockingPose, CollisionCheckingRejectsPosesInsideTheDs) {
   EXPECT_LE(with.poses.size(), without.poses.size());
 }
 
+// Issue 11: this path in axis mode reached libccd's EPA (signed distance of a penetrating pair
+// during Ipopt's iterations) and aborted the process on an assertion inside FCL. It must return.
+TEST(DockingPose, AxisModePathThatAbortedInFclReturnsPoses) {
+  const ClearanceModel clearance =
+      ClearanceModel::Load(reference_chain(), dockplan::testing::reference_urdf());
+  DockingPoseOptions options;
+  options.mode = OrientationMode::kAxis;
+  const DockingPoseSolver solver(reference_chain(), &clearance, options);
+  const PathPoses result =
+      solver.solve_all(ApproachPath(ApproachDirection::FromDegrees(180, 0), 0.0, 0.1, reference_point()));
+  EXPECT_FALSE(result.poses.empty()) << to_string(result.reason);
+  for (const DockingPose& pose : result.poses) EXPECT_GE(pose.clearance_m, options.clearance_m);
+}
+
+// Many axis-mode paths with collision checking (the analysis' and the on-demand solver's call):
+// the process survives every one, and what comes back is within limits and clear.
+TEST(DockingPose, RandomAxisModePathsWithClearanceNeverAbort) {
+  const ClearanceModel clearance =
+      ClearanceModel::Load(reference_chain(), dockplan::testing::reference_urdf());
+  DockingPoseOptions options;
+  options.mode = OrientationMode::kAxis;
+  const DockingPoseSolver solver(reference_chain(), &clearance, options);
+  // Around the path that aborted (each collision-checked axis-mode solve_all costs seconds:
+  // Ipopt with clearance constraints); the clearance tests cover the shapes at random.
+  std::mt19937_64 rng(1311);
+  std::uniform_real_distribution<double> heading(170.0, 190.0), pitch(-10.0, 10.0), u(-0.2, 0.2),
+      v(-0.1, 0.3);
+  int with_poses = 0;
+  for (int k = 0; k < 3; ++k) {
+    const ApproachPath path(ApproachDirection::FromDegrees(heading(rng), pitch(rng)), u(rng), v(rng),
+                            reference_point());
+    const PathPoses result = solver.solve_all(path);
+    with_poses += result.poses.empty() ? 0 : 1;
+    for (const DockingPose& pose : result.poses) {
+      EXPECT_TRUE(reference_chain().within_limits(pose.q));
+      EXPECT_GE(pose.clearance_m, options.clearance_m);
+    }
+  }
+  EXPECT_GT(with_poses, 0);  // the sample reaches paths with collision-checked poses
+}
+
 TEST(DockingPose, BadInputGetsClearErrors) {
   const DockingPoseSolver solver(reference_chain(), nullptr, DockingPoseOptions{});
   const ApproachPath path(ApproachDirection::FromDegrees(180, 0), 0.0, 0.1, reference_point());

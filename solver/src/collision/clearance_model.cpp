@@ -11,10 +11,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
-#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/capsule_capsule.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -31,9 +31,16 @@ constexpr double kIndepGjkTolerance = 1e-9;
 // The independent solver's witness points come from a simplex and may sit up to ~2.5e-8 m inside a
 // curved surface; it overrides libccd only when it is closer by more than that noise.
 constexpr double kIndepPreferredBelow = 1e-7;
-// EPA (penetration depth) at tighter tolerances trips assertions inside FCL 0.7's polytope
-// expansion; its default is robust and penetration depth needs no more.
-constexpr double kEpaTolerance = 1e-6;
+// Penetration depth: neither of FCL's EPAs is usable. libccd's (the GST_LIBCCD signed distance)
+// asserts inside its polytope expansion on some contacts (gjk_libccd-inl.h ComputeVisiblePatch, a
+// SIGABRT in Debian's assert-enabled FCL 0.7: `dockplan ik --heading 180 --offset 0 0.1 --mode
+// axis`); the independent solver's is off by up to 0.19 m on random cylinder contacts (too shallow
+// and too deep). The bodies are convex primitives with closed-form support functions, so the depth
+// is computed directly: min over unit n of h_A(n) + h_B(-n) (see penetration()).
+// Start directions for that minimisation, spread over the sphere (each local minimum's basin is
+// a face, an edge or a curved patch of the Minkowski difference: wide at these shapes' sizes).
+constexpr int kDepthStarts = 96;
+constexpr int kDepthRefined = 3;
 
 struct CapsuleBound {
   double distance = 0.0;  // signed distance of the outer capsules, a lower bound for the bodies
@@ -139,41 +146,108 @@ void set_points(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, double d
   if (v.norm() > 1e-12 && d != 0.0) out->n_R = v / d;
 }
 
-// Penetrating or touching pair: FCL's signed distance (libccd EPA), else a collision query's
-// penetration depth, marked as an estimate.
+// Support point of a body (the point farthest along the unit vector n, root frame).
+Eigen::Vector3d support(const CollisionBody& body, const Eigen::Isometry3d& X_RC, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d m = X_RC.linear().transpose() * n;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  switch (body.geometry->getNodeType()) {
+    case fcl::GEOM_SPHERE:
+      p = static_cast<const fcl::Sphered&>(*body.geometry).radius * m;
+      break;
+    case fcl::GEOM_CYLINDER: {
+      const auto& c = static_cast<const fcl::Cylinderd&>(*body.geometry);
+      const double radial = std::hypot(m.x(), m.y());
+      // Along the axis the whole end face supports: its centre is the witness.
+      if (radial > 1e-9) p.head<2>() = c.radius / radial * m.head<2>();
+      p.z() = std::copysign(0.5 * c.lz, m.z());
+      break;
+    }
+    case fcl::GEOM_BOX: {
+      const auto& b = static_cast<const fcl::Boxd&>(*body.geometry);
+      for (int i = 0; i < 3; ++i) p[i] = std::abs(m[i]) > 1e-9 ? std::copysign(0.5 * b.side[i], m[i]) : 0.0;
+      break;
+    }
+    default:
+      throw std::logic_error("clearance: penetration of an unsupported shape");
+  }
+  return X_RC * p;
+}
+
+// Width of the overlap along n: h_A(n) + h_B(-n), the support function of A - B. Its minimum over
+// unit n is the penetration depth and the minimiser the direction B pushes A.
+double overlap(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, const CollisionBody& b,
+               const Eigen::Isometry3d& X_RCb, const Eigen::Vector3d& n) {
+  return n.dot(support(a, X_RCa, n)) - n.dot(support(b, X_RCb, -n));
+}
+
+const std::array<Eigen::Vector3d, kDepthStarts>& depth_starts() {
+  static const std::array<Eigen::Vector3d, kDepthStarts> starts = [] {
+    std::array<Eigen::Vector3d, kDepthStarts> out;
+    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    for (int k = 0; k < kDepthStarts; ++k) {  // Fibonacci sphere
+      const double z = 1.0 - (2.0 * k + 1.0) / kDepthStarts;
+      const double r = std::sqrt(1.0 - z * z);
+      out[static_cast<std::size_t>(k)] = Eigen::Vector3d(r * std::cos(golden * k), r * std::sin(golden * k), z);
+    }
+    return out;
+  }();
+  return starts;
+}
+
+// Pattern search on the sphere from n: steps along eight tangent directions, halving the angle
+// when none lowers the overlap. The overlap is convex and 1-homogeneous but not smooth (edges,
+// rims), which a gradient would stall on.
+double refine_depth(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, const CollisionBody& b,
+                    const Eigen::Isometry3d& X_RCb, Eigen::Vector3d* n) {
+  double best = overlap(a, X_RCa, b, X_RCb, *n);
+  for (double step = 0.1; step > 1e-9;) {
+    const Eigen::Vector3d t1 = n->unitOrthogonal();
+    const Eigen::Vector3d t2 = n->cross(t1);
+    bool moved = false;
+    for (int k = 0; k < 8; ++k) {
+      const double phi = k * std::numbers::pi / 4.0;
+      const Eigen::Vector3d trial =
+          (*n * std::cos(step) + (std::cos(phi) * t1 + std::sin(phi) * t2) * std::sin(step)).normalized();
+      const double h = overlap(a, X_RCa, b, X_RCb, trial);
+      if (h < best) {
+        best = h;
+        *n = trial;
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) step *= 0.5;
+  }
+  return best;
+}
+
+// Penetrating or touching pair (GJK found the shapes intersecting): the minimum translation that
+// separates them, from the support functions (see kDepthStarts).
 void penetration(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, const CollisionBody& b,
                  const Eigen::Isometry3d& X_RCb, PairDistance* out) {
   out->depth_estimated = false;
-  out->n_R = (X_RCa.translation() - X_RCb.translation()).normalized();
-  try {
-    const fcl::DistanceRequestd request(true, true, 0.0, 0.0, kEpaTolerance, fcl::GST_LIBCCD);
-    fcl::DistanceResultd result;
-    fcl::distance(a.geometry.get(), X_RCa, b.geometry.get(), X_RCb, request, result);
-    const Eigen::Vector3d v = result.nearest_points[0] - result.nearest_points[1];
-    if (result.min_distance < 0.0 && std::isfinite(result.min_distance) && v.norm() > 1e-12) {
-      set_points(result.nearest_points[0], result.nearest_points[1], result.min_distance, out);
-      return;
-    }
-  } catch (const std::exception&) {
-    // FCL gives up on some degenerate contacts (e.g. touching faces); the collision query decides.
-  }
-  const fcl::CollisionRequestd request(1, true);
-  fcl::CollisionResultd result;
-  fcl::collide(a.geometry.get(), X_RCa, b.geometry.get(), X_RCb, request, result);
   out->bound_only = false;
-  if (!result.isCollision()) {
-    const Eigen::Vector3d mid = 0.5 * (X_RCa.translation() + X_RCb.translation());
-    out->distance_m = 0.0;
-    out->p_a_R = out->p_b_R = mid;
-    return;
+  std::array<std::pair<double, int>, kDepthStarts> start;
+  const auto& starts = depth_starts();
+  for (int k = 0; k < kDepthStarts; ++k) {
+    start[static_cast<std::size_t>(k)] = {overlap(a, X_RCa, b, X_RCb, starts[static_cast<std::size_t>(k)]), k};
   }
-  const fcl::Contactd& contact = result.getContact(0);
-  const double depth = std::max(contact.penetration_depth, 0.0);
+  std::partial_sort(start.begin(), start.begin() + kDepthRefined, start.end());
+  double depth = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
+  for (int r = 0; r < kDepthRefined; ++r) {
+    Eigen::Vector3d n = starts[static_cast<std::size_t>(start[static_cast<std::size_t>(r)].second)];
+    const double h = refine_depth(a, X_RCa, b, X_RCb, &n);
+    if (h < depth) depth = h, normal = n;
+  }
+  depth = std::max(depth, 0.0);  // touching, within GJK's tolerance
+  // B pushes A along -normal: moving A that way increases the distance. The witness on A is its
+  // support point (whose velocity gives the depth's derivative); the one on B is depth behind it
+  // on B's supporting plane (B's own support point can sit elsewhere on a flat face).
+  out->n_R = -normal;
   out->distance_m = -depth;
-  out->p_a_R = contact.pos + 0.5 * depth * contact.normal;  // FCL's normal points from a to b
-  out->p_b_R = contact.pos - 0.5 * depth * contact.normal;
-  if (contact.normal.norm() > 0.0) out->n_R = -contact.normal.normalized();
-  out->depth_estimated = true;
+  out->p_a_R = support(a, X_RCa, normal);
+  out->p_b_R = out->p_a_R - depth * normal;
 }
 
 // GJK distance of separated shapes with one of FCL's two solvers; false when they intersect.
