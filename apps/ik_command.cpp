@@ -42,7 +42,7 @@ nlohmann::json tcp_json(const solver::KinematicChain& chain, const solver::Joint
 std::string reason_text(solver::NoPoseReason reason) {
   switch (reason) {
     case solver::NoPoseReason::kOutOfReach:
-      return "out of reach: the path passes farther from the first joint's axis than the arm reaches";
+      return "out of reach: the path passes farther from the first joint than any configuration reaches";
     case solver::NoPoseReason::kJointLimits:
       return "joint limits: the arm can match the grasp frame on this path only outside its limits";
     case solver::NoPoseReason::kCollision:

@@ -14,6 +14,7 @@
 #include "dockplan/planner/dockability_metric.hpp"
 #include "dockplan/planner/optimal_approach_path.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
+#include "dockplan/solver/kinematics/reach.hpp"
 #include "parallel_for.hpp"
 
 namespace dockplan::planner {
@@ -66,19 +67,6 @@ class JointDistance {
   std::vector<bool> wraps_;
 };
 
-// An upper bound on the distance from the first joint's origin to the tip over every
-// configuration: the sum of the rigid offsets after it (triangle inequality) plus prismatic
-// travel. Paths that pass farther from that origin have no docking pose.
-double reach_bound(const solver::KinematicChain& chain) {
-  double bound = chain.X_LT().translation().norm();
-  for (int i = 0; i < chain.dof(); ++i) {
-    const auto& joint = chain.joint(i);
-    if (i > 0) bound += joint.X_PJ.translation().norm();
-    if (joint.is_prismatic()) bound += std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper));
-  }
-  return bound;
-}
-
 class Analyzer {
  public:
   Analyzer(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
@@ -90,7 +78,7 @@ class Analyzer {
         distance_(chain),
         p_DR_(chain.X_R_fixed(study.reference_link).translation()),
         origin_(chain.joint(0).X_PJ.translation()),
-        reach_(reach_bound(chain)),
+        reach_(solver::reach_upper_bound(chain)),
         started_(std::chrono::steady_clock::now()) {
     if (study.collision_checking && clearance == nullptr) {
       throw std::invalid_argument("analyze: the study checks collisions but no ClearanceModel was given");

@@ -4,12 +4,15 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
+#include "dockplan/solver/kinematics/reach.hpp"
 #include "../solver/reference_arm.hpp"
 
 namespace dockplan::solver {
@@ -219,6 +222,46 @@ TEST(DockingPose, RandomAxisModePathsWithClearanceNeverAbort) {
     }
   }
   EXPECT_GT(with_poses, 0);  // the sample reaches paths with collision-checked poses
+}
+
+// A planar arm whose seven elbows may not straighten (limits 0.4 .. 2π - 0.4 rad): its farthest
+// reach is a zigzag near the limit corners, where a sampled search can stop short. A path through
+// the tip of the farthest corner has a docking pose there; reach_check() must not call it out of
+// reach, and the sound bound holds.
+TEST(DockingPose, ReachCheckNeverRejectsAPathWithADockingPose) {
+  std::vector<Joint> joints;
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+  joints.push_back({"slew", JointType::kRevolute, Eigen::Vector3d::UnitZ(), X_PJ,
+                    {-std::numbers::pi, std::numbers::pi, 1.0, 1.0}});
+  X_PJ.translation() = Eigen::Vector3d(0.1, 0.0, 0.0);
+  for (int i = 1; i <= 7; ++i) {
+    joints.push_back({"elbow" + std::to_string(i), JointType::kRevolute, Eigen::Vector3d::UnitZ(), X_PJ,
+                      {0.4, 2.0 * std::numbers::pi - 0.4, 1.0, 1.0}});
+  }
+  Eigen::Isometry3d X_LT = Eigen::Isometry3d::Identity();
+  X_LT.translation() = Eigen::Vector3d(0.1, 0.0, 0.0);
+  X_LT.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const KinematicChain chain("zigzag", "root", "tip", joints, X_LT);
+
+  JointVector farthest = JointVector::Zero(8);
+  double farthest_m = 0.0;
+  for (int corner = 0; corner < 128; ++corner) {
+    JointVector q = JointVector::Zero(8);
+    for (int i = 1; i <= 7; ++i) q[i] = (corner >> (i - 1)) & 1 ? 0.4 : 2.0 * std::numbers::pi - 0.4;
+    const double d = chain.X_RT(q).translation().head<2>().norm();
+    if (d > farthest_m) farthest_m = d, farthest = q;
+  }
+  const Eigen::Isometry3d X = chain.X_RT(farthest);
+  const GraspedPath g = path_of_grasp(X.linear(), X.translation(), Eigen::Vector3d::Zero());
+  const ApproachPath path(g.direction, g.u_m, g.v_m, Eigen::Vector3d::Zero());
+  DockingPoseOptions options;
+  options.roll_rad = g.roll_rad;
+  const DockingPoseSolver solver(chain, nullptr, options);
+  EXPECT_TRUE(solver.verify(path, farthest, nullptr));
+  EXPECT_EQ(solver.reach_check(path), NoPoseReason::kNone);
+  const PathPoses found = solver.solve_all(path, std::span(&farthest, 1));
+  EXPECT_FALSE(found.poses.empty()) << to_string(found.reason);
+  EXPECT_LE(farthest_m, reach_upper_bound(chain));
 }
 
 TEST(DockingPose, BadInputGetsClearErrors) {

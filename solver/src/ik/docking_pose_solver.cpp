@@ -34,13 +34,10 @@ std::pair<double, double> seed_range(const Joint& j) {
   return {j.limits.lower, j.limits.upper};
 }
 
-// Distance between two lines (point + unit direction each).
-double line_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& d1,
-                     const Eigen::Vector3d& p2, const Eigen::Vector3d& d2) {
-  const Eigen::Vector3d n = d1.cross(d2);
-  const Eigen::Vector3d delta = p2 - p1;
-  if (n.norm() < 1e-12) return (delta - d1 * d1.dot(delta)).norm();
-  return std::abs(delta.dot(n)) / n.norm();
+// Distance from point p to the line through o along the unit vector d.
+double point_line_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d r = p - o;
+  return (r - d * d.dot(r)).norm();
 }
 
 }  // namespace
@@ -94,7 +91,7 @@ DockingPoseSolver::DockingPoseSolver(const KinematicChain& chain, const Clearanc
     }
     seeds_.push_back(q);
   }
-  axis_reach_m_ = reach(chain);
+  reach_bound_m_ = reach_upper_bound(chain);
 }
 
 void DockingPoseSolver::check_seed(const JointVector& seed, const char* what) const {
@@ -111,10 +108,12 @@ JointVector DockingPoseSolver::reference_for(const JointVector& seed) const {
 }
 
 NoPoseReason DockingPoseSolver::reach_check(const ApproachPath& path) const {
-  const Joint& first = chain_.joint(0);
-  const double distance = line_distance(first.X_PJ.translation(), first.X_PJ.linear() * first.axis,
-                                        path.p_DP(), path.direction().d());
-  return distance > axis_reach_m_ + 1e-9 ? NoPoseReason::kOutOfReach : NoPoseReason::kNone;
+  // Every tip position lies within reach_bound_m_ of the first joint's origin, so a path line
+  // farther from it has no docking pose. reach() is a sampled lower bound: rejecting against it
+  // would turn away paths the arm can grasp.
+  const double distance =
+      point_line_distance(chain_.joint(0).X_PJ.translation(), path.p_DP(), path.direction().d());
+  return distance > reach_bound_m_ + 1e-9 ? NoPoseReason::kOutOfReach : NoPoseReason::kNone;
 }
 
 void DockingPoseSolver::wrap_into_limits(JointVector* q) const {

@@ -101,4 +101,14 @@ double reach_from_point(const KinematicChain& chain, const Eigen::Vector3d& p_R)
   return farthest(chain, {p_R, Eigen::Vector3d::Zero()});
 }
 
+double reach_upper_bound(const KinematicChain& chain) {
+  double bound = chain.X_LT().translation().norm();
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Joint& joint = chain.joint(i);
+    if (i > 0) bound += joint.X_PJ.translation().norm();
+    if (joint.is_prismatic()) bound += std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper));
+  }
+  return bound;
+}
+
 }  // namespace dockplan::solver

@@ -95,7 +95,7 @@ class DockingPoseSolver {
   bool verify(const ApproachPath& path, const JointVector& q, DockingPose* pose) const;
 
   /// Why path has no docking pose, judged from its geometry alone: kOutOfReach when the path
-  /// line passes farther from the first joint's axis than the arm's reach, else kNone.
+  /// line passes farther from the first joint's origin than reach_upper_bound(), else kNone.
   NoPoseReason reach_check(const ApproachPath& path) const;
 
   const KinematicChain& chain() const { return chain_; }
@@ -120,7 +120,7 @@ class DockingPoseSolver {
   DockingPoseOptions options_;
   JointVector weights_;
   std::vector<JointVector> seeds_;
-  double axis_reach_m_ = 0.0;
+  double reach_bound_m_ = 0.0;  // reach_upper_bound(chain_), m
 };
 
 }  // namespace dockplan::solver

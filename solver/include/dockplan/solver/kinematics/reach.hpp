@@ -16,4 +16,10 @@ double reach(const KinematicChain& chain);
 /// where the arm can grasp at all.
 double reach_from_point(const KinematicChain& chain, const Eigen::Vector3d& p_R);
 
+/// An upper bound (m) on the distance from the first joint's origin to the tip over every
+/// configuration: the rigid offsets after that origin summed (triangle inequality) plus each
+/// prismatic joint's largest travel. Sound for any chain, unlike the sampled reach(): use it to
+/// reject a path, which must never turn away one the arm can grasp.
+double reach_upper_bound(const KinematicChain& chain);
+
 }  // namespace dockplan::solver
