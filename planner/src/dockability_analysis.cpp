@@ -333,8 +333,7 @@ void evaluate_direction(const Study& study, const solver::KinematicChain& chain,
     direction->metric_mps = std::move(metric.metric_mps);
     direction->best_pose = std::move(metric.best_pose);
   } else {
-    const JointVector mid = 0.5 * (chain.lower_limits() + chain.upper_limits());
-    const std::vector<int> chosen = select_continuous_branch(all, mid, transfer);
+    const std::vector<int> chosen = select_continuous_branch(all, mid_range(chain), transfer);
     std::vector<int> first(size + 1, 0);
     std::vector<JointVector> one;
     for (std::size_t k = 0; k < size; ++k) {

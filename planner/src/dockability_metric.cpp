@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 
@@ -73,6 +74,11 @@ double TransferTime::operator()(const solver::JointVector& q_from,
   for (int i = 0; i < q_from.size(); ++i) {
     double dq = q_to[i] - q_from[i];
     if (wraps_[static_cast<std::size_t>(i)]) dq = wrapped(dq);
+    if (std::isnan(dq)) {
+      throw std::invalid_argument("TransferTime: joint " + std::to_string(i) + " moves from " +
+                                  std::to_string(q_from[i]) + " to " + std::to_string(q_to[i]) +
+                                  ": not a number");
+    }
     t = std::max(t, joint_time(i, dq));
   }
   return t;
@@ -142,6 +148,15 @@ MetricResult dockability_metric(const PoseGridView& poses, double step_m, double
     }
   }
   return result;
+}
+
+solver::JointVector mid_range(const solver::KinematicChain& chain) {
+  solver::JointVector mid(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    const solver::Joint& joint = chain.joint(i);
+    mid[i] = joint.type == solver::JointType::kContinuous ? 0.0 : 0.5 * (joint.limits.lower + joint.limits.upper);
+  }
+  return mid;
 }
 
 std::vector<int> select_continuous_branch(const PoseGridView& poses,

@@ -1,10 +1,15 @@
 #include "dockplan/planner/dockability_metric.hpp"
 
+#include <limits>
+#include <stdexcept>
+
 #include <cmath>
 #include <functional>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "dockplan/planner/dockability_analysis.hpp"
 
 namespace dockplan::planner {
 namespace {
@@ -135,6 +140,62 @@ TEST(ContinuousBranch, FollowsTheBranchOfTheCentre) {
   });
   const auto chosen = select_continuous_branch(map.view(), vec2(0.0, 0.0), velocity_only(1.0, 1.0));
   for (int k = 0; k < 25; ++k) EXPECT_EQ(chosen[k], map.first[k] + 1) << k;
+}
+
+
+// A continuous joint's limits are ±inf: their midpoint was NaN, and std::max(t, NaN) dropped the
+// joint from every transfer time, so the continuity policy's root ignored it.
+solver::KinematicChain slew_and_shoulder() {
+  const double inf = std::numeric_limits<double>::infinity();
+  solver::Joint slew{"slew", solver::JointType::kContinuous, Eigen::Vector3d::UnitZ(),
+                     Eigen::Isometry3d::Identity(), {-inf, inf, 1.0, 1.0}};
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+  X_PJ.translation() = Eigen::Vector3d(0.5, 0.0, 0.0);
+  solver::Joint shoulder{"shoulder", solver::JointType::kRevolute, Eigen::Vector3d::UnitY(), X_PJ,
+                         {0.0, 2.0, 1.0, 1.0}};
+  Eigen::Isometry3d X_LT = Eigen::Isometry3d::Identity();
+  X_LT.translation() = Eigen::Vector3d(0.3, 0.0, 0.0);
+  return solver::KinematicChain("two", "root", "tip", {slew, shoulder}, X_LT);
+}
+
+TEST(ContinuousBranch, MidRangeOfAContinuousJointIsZero) {
+  const JointVector mid = mid_range(slew_and_shoulder());
+  EXPECT_EQ(mid[0], 0.0);
+  EXPECT_EQ(mid[1], 1.0);
+}
+
+TEST(ContinuousBranch, RootPoseCountsTheContinuousJoint) {
+  // Every path has the same two poses: slew 3.0 (first) and slew 0.1 with the shoulder 0.5 from
+  // mid-range. Nearest mid-range over both joints is the second; with the slew dropped it was the
+  // first.
+  const solver::KinematicChain chain = slew_and_shoulder();
+  Study study;
+  study.grid = {.extent_m = 0.1, .step_m = 0.1, .n = 3};
+  study.d_th_m = 0.15;
+  study.v_th_mps = 0.0;
+  study.branch_policy = BranchPolicy::kContinuity;
+  DirectionAnalysis direction;
+  direction.offsets_m = {-0.1, 0.0, 0.1};
+  for (int k = 0; k < 9; ++k) {
+    direction.first_pose.push_back(static_cast<int>(direction.poses.size()));
+    direction.pose_count.push_back(2);
+    for (const JointVector& q : {vec2(3.0, 1.0), vec2(0.1, 1.5)}) {
+      AnalyzedPose pose;
+      pose.i = k / 3;
+      pose.j = k % 3;
+      pose.q = q;
+      pose.manipulability = 1.0;
+      direction.poses.push_back(pose);
+    }
+  }
+  direction.first_pose.push_back(static_cast<int>(direction.poses.size()));
+  evaluate_direction(study, chain, &direction);
+  for (int k = 0; k < 9; ++k) EXPECT_EQ(direction.best_pose[static_cast<std::size_t>(k)], 2 * k + 1) << k;
+}
+
+TEST(TransferTime, NanDifferenceIsAnErrorNotADroppedJoint) {
+  const TransferTime time = velocity_only(1.0, 1.0);
+  EXPECT_THROW(time(vec2(std::nan(""), 0.0), vec2(0.0, 0.5)), std::invalid_argument);
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ class TransferTime {
   TransferTime(const solver::JointVector& velocity, const solver::JointVector& acceleration,
                std::vector<bool> wraps, bool acceleration_aware);
 
-  /// t_AP in s. Sizes must equal dof(). No allocation.
+  /// t_AP in s. Sizes must equal dof(). No allocation. Throws std::invalid_argument naming the
+  /// joint when a difference is NaN (std::max would silently drop that joint from t_AP).
   double operator()(const solver::JointVector& q_from, const solver::JointVector& q_to) const;
   /// Minimum time of one joint for a displacement |dq| (rad or m) from rest to rest, s.
   double joint_time(int joint, double dq) const;
@@ -60,6 +61,10 @@ std::vector<std::pair<int, int>> metric_neighbours(double step_m, double d_th_m)
 /// is the paper's metric (the `continuity` policy passes such a view).
 MetricResult dockability_metric(const PoseGridView& poses, double step_m, double d_th_m,
                                 const TransferTime& transfer);
+
+/// The middle of each joint's position range, rad (m): the continuity policy's reference. A
+/// continuous joint (limits ±inf, whose midpoint is NaN) has 0.
+solver::JointVector mid_range(const solver::KinematicChain& chain);
 
 /// The `continuity` policy's one pose per path: in each feasible component (4-neighbourhood),
 /// the path nearest the central path takes its pose nearest the middle of the joint ranges; every
