@@ -47,6 +47,8 @@ std::string reason_text(solver::NoPoseReason reason) {
       return "joint limits: the arm can match the grasp frame on this path only outside its limits";
     case solver::NoPoseReason::kCollision:
       return "collision: every pose within limits comes closer than the clearance";
+    case solver::NoPoseReason::kSolverError:
+      return "solver error: a constrained solve failed inside Ipopt, so a pose may still exist";
     default:
       return "not found: no seed converged to a docking pose";
   }

@@ -1,11 +1,16 @@
 // Docking-pose IK: FK -> IK round trips, every pose of a path, bad input, unreachable paths.
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -139,6 +144,34 @@ TEST(DockingPose, ConstrainedSolveStaysWithinLimits) {
     EXPECT_LE(pose->residual, 1e-9);
   }
   EXPECT_GE(solved, 25);
+}
+
+// Ipopt reads ./ipopt.opt by default: a stray file there (here max_iter 0) must not change a
+// constrained solve. Run on a new thread: the solver keeps one Ipopt application per thread, and
+// only a new one would read the file.
+TEST(DockingPose, ConstrainedSolveIgnoresAnIpoptOptFileInTheWorkingDirectory) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dockplan_ik_ipopt_opt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "ipopt.opt") << "max_iter 0\n";
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  std::mt19937_64 rng(33);
+  int tried = 0, solved = 0;
+  std::thread([&] {
+    for (int k = 0; k < 10; ++k) {
+      const JointVector q = random_config(rng);
+      const auto target = target_of(q);
+      if (!target) continue;
+      ++tried;
+      const DockingPoseSolver solver(reference_chain(), nullptr, options_with_roll(target->roll));
+      if (solver.solve_constrained(target->path, q + JointVector::Constant(5, 0.05))) ++solved;
+    }
+  }).join();
+  std::filesystem::current_path(before);
+  std::filesystem::remove_all(dir);
+  ASSERT_GT(tried, 5);
+  EXPECT_GE(solved, tried - 1);
 }
 
 TEST(DockingPose, AxisModeLeavesRollFreeAndStaysNearTheReference) {

@@ -2,7 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <string>
+#include <thread>
+
+#include <unistd.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -247,6 +253,48 @@ TEST(TimeOptimalMotion, RejectsBadJerkLimits) {
   TimeOptimalMotion reference(with_jerk(motion_limits(), 4.0), full_state);
   EXPECT_EQ(reference.solve(in, &out), MotionResult::kInvalidInput);
   EXPECT_THAT(out.message, ::testing::HasSubstr("kCondensed"));
+}
+
+
+// Runs f with the working directory set to a fresh folder holding an ipopt.opt of the given text,
+// on a new thread (the docking solver keeps one Ipopt application per thread: only a new one
+// would read the file).
+template <typename F>
+void with_ipopt_opt(const std::string& text, F f) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dockplan_ipopt_opt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "ipopt.opt") << text;
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  std::thread(f).join();
+  std::filesystem::current_path(before);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TimeOptimalMotion, AnIpoptOptFileInTheWorkingDirectoryChangesNothing) {
+  std::mt19937_64 rng(23);
+  const MotionInput in{random_q(rng), {}, random_q(rng), {}};
+  MotionResult result = MotionResult::kInvalidInput;
+  std::string message;
+  with_ipopt_opt("max_iter 0\n", [&] {
+    TimeOptimalMotion motion(motion_limits());
+    MotionOutput out;
+    result = motion.solve(in, &out);
+    message = out.message;
+  });
+  EXPECT_EQ(result, MotionResult::kOk) << message;
+}
+
+TEST(TimeOptimalMotion, IpoptStatusIsNamedWhenItStops) {
+  TimeOptimalOptions options;
+  options.max_iterations = 1;
+  TimeOptimalMotion motion(motion_limits(), options);
+  std::mt19937_64 rng(24);
+  const MotionInput in{random_q(rng), {}, random_q(rng), {}};
+  MotionOutput out;
+  ASSERT_EQ(motion.solve(in, &out), MotionResult::kSolverFailed);
+  EXPECT_THAT(out.message, ::testing::HasSubstr("Maximum_Iterations_Exceeded (status -1)"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
+#include "ipopt_application.hpp"
 #include "ipopt_mutex.hpp"
 
 namespace dockplan::solver::internal {
@@ -211,9 +212,7 @@ class DockingNlp : public Ipopt::TNLP {
 };
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application() {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new_ipopt_application();
   app->Options()->SetNumericValue("tol", 1e-10);
   app->Options()->SetNumericValue("constr_viol_tol", 1e-11);
   app->Options()->SetIntegerValue("max_iter", 200);
@@ -223,7 +222,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application() {
   // strategy's extra linear solves cost more than they save on a problem this small.
   app->Options()->SetStringValue("mu_strategy", "monotone");
   app->Options()->SetNumericValue("mu_init", 1e-2);
-  app->Initialize();
+  initialize_ipopt(*app);
   return app;
 }
 
@@ -238,8 +237,13 @@ ConstrainedSolve solve_docking_ipopt(const KinematicChain& chain, const Clearanc
   // MUMPS, Ipopt's only linear solver in Debian, keeps global state: one solve at a time.
   const std::lock_guard<std::mutex> lock(ipopt_mutex());
   thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app = make_application();
-  app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-  return nlp->result;
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  ConstrainedSolve result = nlp->result;
+  result.status = static_cast<int>(status);
+  result.outcome = ipopt_outcome(status);
+  // finalize_solution is not called when Ipopt fails before iterating: the status decides.
+  result.solved = result.solved && result.outcome == IpoptOutcome::kSolved;
+  return result;
 }
 
 }  // namespace dockplan::solver::internal

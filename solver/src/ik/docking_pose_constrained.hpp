@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "ik/docking_residual.hpp"
+#include "ipopt_application.hpp"
 #include "dockplan/solver/collision/clearance.hpp"
 
 namespace dockplan::solver::internal {
@@ -13,6 +14,8 @@ struct ConstrainedSolve {
   JointVector q;
   double s = 0.0;
   bool solved = false;  // Ipopt reported success (the caller still verifies)
+  int status = 0;       // Ipopt::ApplicationReturnStatus of the run
+  IpoptOutcome outcome = IpoptOutcome::kNotConverged;
 };
 
 /// One Ipopt solve from seed. clearance may be null (no clearance constraints).

@@ -49,6 +49,7 @@ std::string_view to_string(NoPoseReason reason) {
     case NoPoseReason::kJointLimits: return "joint limits";
     case NoPoseReason::kCollision: return "collision";
     case NoPoseReason::kNotFound: return "not found";
+    case NoPoseReason::kSolverError: return "solver error";
   }
   return "unknown";
 }
@@ -187,11 +188,17 @@ std::optional<DockingPose> DockingPoseSolver::solve_fast(const ApproachPath& pat
 
 std::optional<DockingPose> DockingPoseSolver::solve_constrained(const ApproachPath& path,
                                                                 const JointVector& seed) const {
+  return constrained(path, seed, nullptr);
+}
+
+std::optional<DockingPose> DockingPoseSolver::constrained(const ApproachPath& path, const JointVector& seed,
+                                                          bool* ipopt_error) const {
   check_seed(seed, "seed");
   const internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
   const JointVector reference = reference_for(seed);
   const internal::ConstrainedSolve solved =
       internal::solve_docking_ipopt(chain_, clearance_, target, seed, reference, weights_, options_);
+  if (ipopt_error != nullptr && solved.outcome == internal::IpoptOutcome::kError) *ipopt_error = true;
   if (!solved.solved) return std::nullopt;
   if (auto pose = accept(path, solved.q, nullptr)) return pose;
   // Ipopt stops at its own tolerance; a few LM steps from there reach ours without leaving the
@@ -267,10 +274,11 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
   const bool worth_it = redundant || why == NoPoseReason::kCollision;
   const int attempts =
       worth_it ? std::min<int>(options_.constrained_attempts, static_cast<int>(retry.size())) : 0;
+  bool ipopt_error = false;
   for (int k = 0; k < attempts; ++k) {
-    if (auto pose = solve_constrained(path, retry[k])) add_distinct(&out.poses, std::move(*pose));
+    if (auto pose = constrained(path, retry[k], &ipopt_error)) add_distinct(&out.poses, std::move(*pose));
   }
-  if (out.poses.empty()) out.reason = why;
+  if (out.poses.empty()) out.reason = ipopt_error ? NoPoseReason::kSolverError : why;
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "motion/condensed_nlp.hpp"
 #include "motion/full_state_nlp.hpp"
+#include "ipopt_application.hpp"
 #include "ipopt_mutex.hpp"
 
 namespace dockplan::solver::internal {
@@ -76,6 +77,9 @@ struct TranscriptionSolver::Impl {
       status = reuse ? app.ReOptimizeTNLP(tnlp) : app.OptimizeTNLP(tnlp);
     }
     solution->ipopt_status = static_cast<int>(status);
+    // finalize_solution's verdict holds only when the run itself succeeded (it is not called at
+    // all when Ipopt fails before iterating).
+    solution->converged = solution->converged && ipopt_outcome(status) == IpoptOutcome::kSolved;
     ++solution->solves;
     const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
     if (Ipopt::IsValid(stats)) solution->iterations += stats->IterationCount();
@@ -87,10 +91,8 @@ namespace {
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(
     const TranscriptionSolver::Settings& settings, bool condensed) {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new_ipopt_application();
   Ipopt::OptionsList& o = *app->Options();
-  o.SetIntegerValue("print_level", 0);
-  o.SetStringValue("sb", "yes");
   o.SetNumericValue("tol", settings.tolerance);
   // The trajectory is rebuilt from the accelerations, so the dynamics residual becomes the final
   // state's error: hold it tighter than the optimality tolerance.
@@ -119,7 +121,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(
     o.SetIntegerValue("mumps_pivot_order", 0);
     o.SetIntegerValue("mumps_scaling", 0);
   }
-  app->Initialize();
+  initialize_ipopt(*app);
   return app;
 }
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <utility>
 
 #include "dockplan/solver/motion/synchronized_profile.hpp"
+#include "ipopt_application.hpp"
 #include "motion/joint_transcription.hpp"
 
 namespace dockplan::solver {
@@ -102,10 +104,11 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   output->trajectory = std::move(solution.trajectory);
   output->limits = check_limits(limits_, output->trajectory);
   if (!solution.converged) {
-    char text[96];
-    std::snprintf(text, sizeof text, "Ipopt did not converge (status %d after %d iterations)",
-                  solution.ipopt_status, solution.iterations);
-    return fail(output, MotionResult::kSolverFailed, text);
+    const auto status = static_cast<Ipopt::ApplicationReturnStatus>(solution.ipopt_status);
+    return fail(output, MotionResult::kSolverFailed,
+                "Ipopt did not converge: " + std::string(internal::ipopt_status_name(status)) +
+                    " (status " + std::to_string(solution.ipopt_status) + ") after " +
+                    std::to_string(solution.iterations) + " iterations");
   }
   JointVector q_end(n), v_end(n);
   output->trajectory.sample(output->trajectory.duration(), q_end.data(), v_end.data(), nullptr);

@@ -31,7 +31,9 @@ struct DockingPose {
 };
 
 /// Why a path has no docking pose, where known.
-enum class NoPoseReason { kNone, kOutOfReach, kJointLimits, kCollision, kNotFound };
+/// kSolverError: no pose was found and a constrained solve ended in an Ipopt error (invalid
+/// number, internal error, memory...), so the path may still have one.
+enum class NoPoseReason { kNone, kOutOfReach, kJointLimits, kCollision, kNotFound, kSolverError };
 std::string_view to_string(NoPoseReason reason);
 
 /// Settings of DockingPoseSolver; defaults in brackets.
@@ -113,6 +115,9 @@ class DockingPoseSolver {
   void check_seed(const JointVector& seed, const char* what) const;
   JointVector reference_for(const JointVector& seed) const;
   std::optional<DockingPose> accept(const ApproachPath& path, JointVector q, NoPoseReason* why) const;
+  // solve_constrained(); *ipopt_error (when not null) is set when Ipopt's run ended in an error.
+  std::optional<DockingPose> constrained(const ApproachPath& path, const JointVector& seed,
+                                         bool* ipopt_error) const;
   void add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const;
 
   const KinematicChain& chain_;
