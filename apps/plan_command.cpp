@@ -81,7 +81,7 @@ void print_text(const planner::PlanAnswer& a) {
   std::printf("plan: %s%s%s\n", std::string(planner::to_string(a.status)).c_str(),
               a.message.empty() ? "" : ": ", a.message.c_str());
   if (a.status == planner::PlanStatus::kBadRequest || a.status == planner::PlanStatus::kOutsideStudy ||
-      a.status == planner::PlanStatus::kInternalError) {
+      a.status == planner::PlanStatus::kInternalError || a.status == planner::PlanStatus::kBusy) {
     return;
   }
   std::printf("direction: heading %.2f deg, pitch %.2f deg (%.2f deg from the request%s)\n",

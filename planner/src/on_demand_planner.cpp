@@ -170,6 +170,7 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
   }
   const auto busy = [&](const char* why) {
     ++s.counters.busy;
+    answer.status = PlanStatus::kBusy;
     answer.message = asked + format(": within the on-demand bound of %.3f deg, but %s (%zu directions "
                                     "pending, %zu queries waiting); ask again later",
                                     options_.bound_rad / kDeg, why, s.pending.size(), s.waiting);

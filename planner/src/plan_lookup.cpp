@@ -61,6 +61,7 @@ std::string_view to_string(PlanStatus status) {
     case PlanStatus::kOutsideStudy: return "outside study";
     case PlanStatus::kNoGuaranteedRegion: return "no guaranteed region";
     case PlanStatus::kInternalError: return "internal error";
+    case PlanStatus::kBusy: return "busy";
   }
   return "unknown";
 }

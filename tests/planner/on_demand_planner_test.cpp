@@ -222,7 +222,7 @@ TEST(OnDemandPlanner, QueriesForADirectionBeingSolvedWaitForItAndAFullSolverRefu
   EXPECT_FALSE(planner.answer(query(202.0), [second](PlanAnswer a) { second->set_value(std::move(a)); }));
   const std::optional<PlanAnswer> busy = planner.answer(query(160.0), [](PlanAnswer) { ADD_FAILURE(); });
   ASSERT_TRUE(busy);
-  EXPECT_EQ(busy->status, PlanStatus::kOutsideStudy);
+  EXPECT_EQ(busy->status, PlanStatus::kBusy);
   EXPECT_NE(busy->message.find("no room for another direction"), std::string::npos) << busy->message;
   // Lookups go on while the solver works.
   const std::optional<PlanAnswer> analysed = planner.answer(query(180.0), [](PlanAnswer) { ADD_FAILURE(); });

@@ -67,6 +67,17 @@ TEST(PlanConversions, AnswerRoundTrips) {
   EXPECT_EQ(back.study_name, "small");
 }
 
+TEST(PlanConversions, BusyHasItsOwnStatusOnTheWire) {
+  planner::PlanAnswer answer;
+  answer.status = planner::PlanStatus::kBusy;
+  answer.message = "ask again later";
+  msg::PlanReply reply;
+  transport::ToPlanReply(answer, &reply);
+  EXPECT_EQ(reply.status(), msg::PlanReply_Constants::BUSY);
+  EXPECT_NE(reply.status(), msg::PlanReply_Constants::OUTSIDE_STUDY);
+  EXPECT_EQ(transport::ToPlanAnswer(reply).status, planner::PlanStatus::kBusy);
+}
+
 TEST(PlanConversions, UnknownStatusByteBecomesInternalError) {
   msg::PlanReply reply;
   reply.status(77);

@@ -52,6 +52,7 @@ planner::PlanStatus FromWire(std::uint8_t status) {
     case reply_constants::BAD_REQUEST: return planner::PlanStatus::kBadRequest;
     case reply_constants::OUTSIDE_STUDY: return planner::PlanStatus::kOutsideStudy;
     case reply_constants::NO_GUARANTEED_REGION: return planner::PlanStatus::kNoGuaranteedRegion;
+    case reply_constants::BUSY: return planner::PlanStatus::kBusy;
     default: return planner::PlanStatus::kInternalError;
   }
 }
@@ -64,6 +65,7 @@ std::uint8_t ToWire(planner::PlanStatus status) {
     case planner::PlanStatus::kBadRequest: return reply_constants::BAD_REQUEST;
     case planner::PlanStatus::kOutsideStudy: return reply_constants::OUTSIDE_STUDY;
     case planner::PlanStatus::kNoGuaranteedRegion: return reply_constants::NO_GUARANTEED_REGION;
+    case planner::PlanStatus::kBusy: return reply_constants::BUSY;
     case planner::PlanStatus::kInternalError: break;
   }
   return reply_constants::INTERNAL_ERROR;

@@ -30,9 +30,9 @@ struct OnDemandOptions {
   /// reference study's 105 x 105 grid, a few MB).
   int cache_directions = 16;
   /// Directions queued or being solved at once [4], >= 1. A query that would need another one
-  /// is answered kOutsideStudy, saying the solver is busy.
+  /// is answered kBusy.
   int max_pending_directions = 4;
-  /// Queries waiting for a solve at once [64], >= 1; more are answered kOutsideStudy (busy).
+  /// Queries waiting for a solve at once [64], >= 1; more are answered kBusy.
   int max_waiting_queries = 64;
   /// How a direction is analysed [AnalysisOptions defaults, but threads 1: a solve leaves the
   /// other cores to serving]. `search` is ignored: the analysis's own (Analysis::search, read
@@ -68,8 +68,8 @@ class OnDemandPlanner {
   OnDemandPlanner& operator=(const OnDemandPlanner&) = delete;
 
   /// The answer at once: looked up in the study or in a solved direction (solved_on_demand
-  /// true), or kBadRequest, or kOutsideStudy (beyond the bound, or the solver busy: the message
-  /// says which, with the queried angles and the bound). Or, when the query's direction must be
+  /// true), or kBadRequest, or kOutsideStudy (beyond the bound), or kBusy (within the bound but
+  /// no room for another solve); the message names the queried angles and the bound. Or, when the query's direction must be
   /// solved first (or is being solved for an earlier query), nullopt: done is then called once
   /// with the answer, from the solver thread, when the solve ends (kInternalError if it failed),
   /// unless stop() comes first.

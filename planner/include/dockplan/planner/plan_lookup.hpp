@@ -34,9 +34,11 @@ enum class PlanStatus {
   kOk,
   kBadRequest,          ///< a query field is NaN/Inf or out of range (message names it)
   kOutsideStudy,        ///< no analysed direction within PlanLookupOptions::max_direction_error_rad
-                        ///< (OnDemandPlanner: and beyond its bound, or its solver busy)
+                        ///< (OnDemandPlanner: and beyond its bound)
   kNoGuaranteedRegion,  ///< the direction is analysed but Q is empty: no optimal path, no pose
   kInternalError,
+  kBusy,                ///< OnDemandPlanner: the direction is within its bound but the solver has
+                        ///< no room for it now; asking again later can succeed
 };
 std::string_view to_string(PlanStatus status);
 
