@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -214,6 +215,31 @@ TEST(DockingPose, CollisionCheckingRejectsPosesInsideTheDs) {
   ASSERT_FALSE(without.poses.empty());
   for (const DockingPose& pose : with.poses) EXPECT_GE(pose.clearance_m, 0.02);
   EXPECT_LE(with.poses.size(), without.poses.size());
+  // The comparison above holds for a clearance model that does nothing. A named pose: the first
+  // configuration (seed 41) within the limits with the arm inside the DS body and a grasp path.
+  // Without the model it is a docking pose of its path; with it, it is refused for ds_body alone.
+  std::mt19937_64 rng(41);
+  std::optional<JointVector> inside;
+  std::optional<Target> target;
+  ClearancePair which;
+  for (int k = 0; k < 20000 && !inside; ++k) {
+    const JointVector q = random_config(rng);
+    if (clearance.min_clearance(q.data(), &which) >= 0.0 || which.link_b != "ds_body") continue;
+    target = target_of(q);
+    if (target) inside = q;
+  }
+  ASSERT_TRUE(inside) << "no configuration inside the DS";
+  const DockingPoseSolver unchecked_roll(reference_chain(), nullptr, options_with_roll(target->roll));
+  const DockingPoseSolver checked_roll(reference_chain(), &clearance, options_with_roll(target->roll));
+  EXPECT_TRUE(unchecked_roll.verify(target->path, *inside, nullptr));
+  DockingPose verdict;
+  EXPECT_FALSE(checked_roll.verify(target->path, *inside, &verdict));
+  EXPECT_LE(verdict.residual, 1e-9);  // a docking pose, refused only for its clearance
+  EXPECT_LT(verdict.clearance_m, 0.0);
+  for (const DockingPose& pose : checked_roll.solve_all(target->path, std::span(&*inside, 1)).poses) {
+    EXPECT_GT((pose.q - *inside).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_GE(pose.clearance_m, 0.02);
+  }
 }
 
 // Issue 11: this path in axis mode reached libccd's EPA (signed distance of a penetrating pair
