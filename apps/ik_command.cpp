@@ -42,11 +42,13 @@ nlohmann::json tcp_json(const solver::KinematicChain& chain, const solver::Joint
 std::string reason_text(solver::NoPoseReason reason) {
   switch (reason) {
     case solver::NoPoseReason::kOutOfReach:
-      return "out of reach: the path passes farther from the first joint's axis than the arm reaches";
+      return "out of reach: the path passes farther from the first joint than any configuration reaches";
     case solver::NoPoseReason::kJointLimits:
       return "joint limits: the arm can match the grasp frame on this path only outside its limits";
     case solver::NoPoseReason::kCollision:
       return "collision: every pose within limits comes closer than the clearance";
+    case solver::NoPoseReason::kSolverError:
+      return "solver error: a constrained solve failed inside Ipopt, so a pose may still exist";
     default:
       return "not found: no seed converged to a docking pose";
   }

@@ -34,13 +34,10 @@ std::pair<double, double> seed_range(const Joint& j) {
   return {j.limits.lower, j.limits.upper};
 }
 
-// Distance between two lines (point + unit direction each).
-double line_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& d1,
-                     const Eigen::Vector3d& p2, const Eigen::Vector3d& d2) {
-  const Eigen::Vector3d n = d1.cross(d2);
-  const Eigen::Vector3d delta = p2 - p1;
-  if (n.norm() < 1e-12) return (delta - d1 * d1.dot(delta)).norm();
-  return std::abs(delta.dot(n)) / n.norm();
+// Distance from point p to the line through o along the unit vector d.
+double point_line_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d r = p - o;
+  return (r - d * d.dot(r)).norm();
 }
 
 }  // namespace
@@ -52,6 +49,7 @@ std::string_view to_string(NoPoseReason reason) {
     case NoPoseReason::kJointLimits: return "joint limits";
     case NoPoseReason::kCollision: return "collision";
     case NoPoseReason::kNotFound: return "not found";
+    case NoPoseReason::kSolverError: return "solver error";
   }
   return "unknown";
 }
@@ -94,7 +92,7 @@ DockingPoseSolver::DockingPoseSolver(const KinematicChain& chain, const Clearanc
     }
     seeds_.push_back(q);
   }
-  axis_reach_m_ = reach(chain);
+  reach_bound_m_ = reach_upper_bound(chain);
 }
 
 void DockingPoseSolver::check_seed(const JointVector& seed, const char* what) const {
@@ -111,10 +109,12 @@ JointVector DockingPoseSolver::reference_for(const JointVector& seed) const {
 }
 
 NoPoseReason DockingPoseSolver::reach_check(const ApproachPath& path) const {
-  const Joint& first = chain_.joint(0);
-  const double distance = line_distance(first.X_PJ.translation(), first.X_PJ.linear() * first.axis,
-                                        path.p_DP(), path.direction().d());
-  return distance > axis_reach_m_ + 1e-9 ? NoPoseReason::kOutOfReach : NoPoseReason::kNone;
+  // Every tip position lies within reach_bound_m_ of the first joint's origin, so a path line
+  // farther from it has no docking pose. reach() is a sampled lower bound: rejecting against it
+  // would turn away paths the arm can grasp.
+  const double distance =
+      point_line_distance(chain_.joint(0).X_PJ.translation(), path.p_DP(), path.direction().d());
+  return distance > reach_bound_m_ + 1e-9 ? NoPoseReason::kOutOfReach : NoPoseReason::kNone;
 }
 
 void DockingPoseSolver::wrap_into_limits(JointVector* q) const {
@@ -188,11 +188,17 @@ std::optional<DockingPose> DockingPoseSolver::solve_fast(const ApproachPath& pat
 
 std::optional<DockingPose> DockingPoseSolver::solve_constrained(const ApproachPath& path,
                                                                 const JointVector& seed) const {
+  return constrained(path, seed, nullptr);
+}
+
+std::optional<DockingPose> DockingPoseSolver::constrained(const ApproachPath& path, const JointVector& seed,
+                                                          bool* ipopt_error) const {
   check_seed(seed, "seed");
   const internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
   const JointVector reference = reference_for(seed);
   const internal::ConstrainedSolve solved =
       internal::solve_docking_ipopt(chain_, clearance_, target, seed, reference, weights_, options_);
+  if (ipopt_error != nullptr && solved.outcome == internal::IpoptOutcome::kError) *ipopt_error = true;
   if (!solved.solved) return std::nullopt;
   if (auto pose = accept(path, solved.q, nullptr)) return pose;
   // Ipopt stops at its own tolerance; a few LM steps from there reach ours without leaving the
@@ -268,10 +274,11 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
   const bool worth_it = redundant || why == NoPoseReason::kCollision;
   const int attempts =
       worth_it ? std::min<int>(options_.constrained_attempts, static_cast<int>(retry.size())) : 0;
+  bool ipopt_error = false;
   for (int k = 0; k < attempts; ++k) {
-    if (auto pose = solve_constrained(path, retry[k])) add_distinct(&out.poses, std::move(*pose));
+    if (auto pose = constrained(path, retry[k], &ipopt_error)) add_distinct(&out.poses, std::move(*pose));
   }
-  if (out.poses.empty()) out.reason = why;
+  if (out.poses.empty()) out.reason = ipopt_error ? NoPoseReason::kSolverError : why;
   return out;
 }
 

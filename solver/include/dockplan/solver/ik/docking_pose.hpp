@@ -31,7 +31,9 @@ struct DockingPose {
 };
 
 /// Why a path has no docking pose, where known.
-enum class NoPoseReason { kNone, kOutOfReach, kJointLimits, kCollision, kNotFound };
+/// kSolverError: no pose was found and a constrained solve ended in an Ipopt error (invalid
+/// number, internal error, memory...), so the path may still have one.
+enum class NoPoseReason { kNone, kOutOfReach, kJointLimits, kCollision, kNotFound, kSolverError };
 std::string_view to_string(NoPoseReason reason);
 
 /// Settings of DockingPoseSolver; defaults in brackets.
@@ -95,7 +97,7 @@ class DockingPoseSolver {
   bool verify(const ApproachPath& path, const JointVector& q, DockingPose* pose) const;
 
   /// Why path has no docking pose, judged from its geometry alone: kOutOfReach when the path
-  /// line passes farther from the first joint's axis than the arm's reach, else kNone.
+  /// line passes farther from the first joint's origin than reach_upper_bound(), else kNone.
   NoPoseReason reach_check(const ApproachPath& path) const;
 
   const KinematicChain& chain() const { return chain_; }
@@ -113,6 +115,9 @@ class DockingPoseSolver {
   void check_seed(const JointVector& seed, const char* what) const;
   JointVector reference_for(const JointVector& seed) const;
   std::optional<DockingPose> accept(const ApproachPath& path, JointVector q, NoPoseReason* why) const;
+  // solve_constrained(); *ipopt_error (when not null) is set when Ipopt's run ended in an error.
+  std::optional<DockingPose> constrained(const ApproachPath& path, const JointVector& seed,
+                                         bool* ipopt_error) const;
   void add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const;
 
   const KinematicChain& chain_;
@@ -120,7 +125,7 @@ class DockingPoseSolver {
   DockingPoseOptions options_;
   JointVector weights_;
   std::vector<JointVector> seeds_;
-  double axis_reach_m_ = 0.0;
+  double reach_bound_m_ = 0.0;  // reach_upper_bound(chain_), m
 };
 
 }  // namespace dockplan::solver
