@@ -1,11 +1,11 @@
 #include "dockplan/hardware/auv_state_conversion.hpp"
 
-#include "stamp.hpp"
+#include "dockplan/transport/stamp.hpp"
 
 namespace dockplan::hardware {
 
 void ToAuvState(const VehicleFix& fix, double stamp_offset_s, msg::AuvState* out) {
-  out->stamp(internal::ToStamp(fix.measured_s + stamp_offset_s));
+  out->stamp(transport::ToStamp(fix.measured_s + stamp_offset_s));
   out->pose().position().x(fix.position_m.x());
   out->pose().position().y(fix.position_m.y());
   out->pose().position().z(fix.position_m.z());
@@ -22,6 +22,7 @@ void ToAuvState(const VehicleFix& fix, double stamp_offset_s, msg::AuvState* out
   out->velocity().angular().z(0.0);
   for (std::size_t i = 0; i < 36; ++i) out->covariance()[i] = fix.covariance[i];
   out->source(fix.source);
+  out->has_velocity(fix.velocity_mps.has_value());
 }
 
 }  // namespace dockplan::hardware

@@ -8,7 +8,7 @@
 #include "dockplan/transport/topic.hpp"
 #include "dockplan/transport/topic_qos.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
-#include "stamp.hpp"
+#include "dockplan/transport/stamp.hpp"
 
 namespace dockplan::hardware {
 
@@ -106,7 +106,7 @@ ArmBridge::~ArmBridge() = default;
 Result ArmBridge::cycle(double now_s, double period_s) {
   Result r = core_.cycle(now_s, period_s);
   auto& state = endpoints_->state;
-  state.header().stamp(internal::ToStamp(now_s + core_.options().stamp_offset_s));
+  state.header().stamp(transport::ToStamp(now_s + core_.options().stamp_offset_s));
   state.position(core_.device().position());
   state.velocity(core_.device().velocity());
   state.effort().clear();  // effort-free arm: sensor_msgs allows an empty effort
@@ -140,7 +140,7 @@ GantryBridge::~GantryBridge() = default;
 Result GantryBridge::cycle(double now_s, double period_s) {
   Result r = core_.cycle(now_s, period_s);
   auto& state = endpoints_->state;
-  state.stamp(internal::ToStamp(now_s + core_.options().stamp_offset_s));
+  state.stamp(transport::ToStamp(now_s + core_.options().stamp_offset_s));
   state.position(core_.device().position());
   state.velocity(core_.device().velocity());
   endpoints_->states.write(state);

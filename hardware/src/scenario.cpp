@@ -161,7 +161,7 @@ void Validate(const Scenario& scenario) { validate(scenario, scenario.file.empty
 Scenario LoadScenario(const std::filesystem::path& file) {
   const YAML::Node root = internal::YamlFields::load_file(file);
   const internal::YamlFields f(file.string());
-  f.check_keys(root, "", {"name", "model", "study", "duration_s", "reference_point_m", "seed", "path",
+  f.check_keys(root, "", {"name", "model", "study", "duration_s", "reference_point_m", "arm_start_deg", "seed", "path",
                           "gantry", "sensor"});
   Scenario s;
   s.file = file;
@@ -178,6 +178,10 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   if (root["reference_point_m"]) {
     const auto r = f.numbers(root["reference_point_m"], "reference_point_m", 3);
     s.reference_point_m = Eigen::Vector3d(r[0], r[1], r[2]);
+  }
+  if (const YAML::Node arm = root["arm_start_deg"]) {
+    if (!arm.IsSequence() || arm.size() == 0) f.fail("arm_start_deg", "must be a list of joint angles, deg");
+    for (const double q : f.numbers(arm, "arm_start_deg", arm.size())) s.arm_start_rad.push_back(q * kDegree);
   }
   const double seed = f.number_or(root["seed"], "seed", 1.0);
   if (!(seed >= 0.0 && seed == std::floor(seed) && seed < 9.0e15)) f.fail_value("seed", seed, "must be a whole number >= 0");

@@ -7,6 +7,7 @@ model: ../hitl_4dof.urdf
 study: ../studies/hitl.yaml
 duration_s: 40
 seed: 1
+arm_start_deg: [0, 60, -110, 0]  # the first via point of hitl_4dof.preparation.yaml
 path:
   heading_deg: 180
   pitch_deg: 0

@@ -22,3 +22,11 @@ dockplan_test(bridge_process_test
   LABELS dds)
 target_compile_definitions(bridge_process_test PRIVATE DOCKPLAN_EXECUTABLE="$<TARGET_FILE:dockplan>")
 add_dependencies(bridge_process_test dockplan)
+
+# `dockplan sim` end to end (one process, six loopback participants).
+dockplan_test(sim_process_test
+  SOURCES sim_process_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS dds)
+target_compile_definitions(sim_process_test PRIVATE DOCKPLAN_EXECUTABLE="$<TARGET_FILE:dockplan>")
+add_dependencies(sim_process_test dockplan)

@@ -318,7 +318,12 @@ TEST_F(BridgeTest, GantryBridgeFollowsSetpointsAndPublishesItsState) {
     ASSERT_TRUE(bridge.cycle(t, 0.01).ok());
     if (k % 5 == 0) writer.write(sp);  // within the watchdog
   }
+  // Best effort, keep last 1: a burst of states may lose any one, so keep cycling (and sending the
+  // setpoint within the watchdog) until one arrives.
   ASSERT_TRUE(eventually([&] {
+    writer.write(sp);
+    t += 0.01;
+    bridge.cycle(t, 0.01);
     std::lock_guard guard(states_lock);
     return last.axes().size() == 3 && std::abs(last.position()[0] - 1.9) < 1e-3;
   }));

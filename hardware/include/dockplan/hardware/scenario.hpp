@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -68,6 +69,9 @@ struct Scenario {
   double duration_s = 60.0;         ///< time limit of the run, s, (0, 3600] [60]
   /// The DS reference point (path origin) in the DS frame, m; unset: the model's reference link.
   std::optional<Eigen::Vector3d> reference_point_m;
+  /// Where the arm starts, rad (arm_start_deg in the file, chain order); empty: every joint at 0
+  /// clamped into its limits [empty].
+  std::vector<double> arm_start_rad;
   VehiclePath path;
   GantryConfig gantry;
   SensorConfig sensor;
@@ -80,6 +84,7 @@ struct Scenario {
 ///   study: ../studies/hitl.yaml
 ///   duration_s: 40
 ///   reference_point_m: [0.15, 0, 0]
+///   arm_start_deg: [0, 60, -110, 0]
 ///   seed: 1
 ///   path: {heading_deg: 180, pitch_deg: 0, approach_speed_mps: 0.1, lateral_velocity_mps: 0.05,
 ///          start_offset_m: [-0.2, 0], start_distance_m: 3, sway_amplitude_m: 0, sway_period_s: 10}

@@ -1,0 +1,434 @@
+#include "lab_simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "dockplan/hardware/acoustic_sensor.hpp"
+#include "dockplan/hardware/auv_state_conversion.hpp"
+#include "dockplan/hardware/axis_bridge.hpp"
+#include "dockplan/hardware/simulated_arm.hpp"
+#include "dockplan/hardware/simulated_gantry.hpp"
+#include "dockplan/msg/AuvStatePubSubTypes.h"
+#include "dockplan/msg/CommandRequest.h"
+#include "dockplan/msg/GantrySetpointPubSubTypes.h"
+#include "dockplan/msg/GantryStatePubSubTypes.h"
+#include "dockplan/msg/JointSetpointPubSubTypes.h"
+#include "dockplan/planner/analysis_cache.hpp"
+#include "dockplan/planner/dockability_analysis.hpp"
+#include "dockplan/planner/docking/docking_controller.hpp"
+#include "dockplan/planner/study.hpp"
+#include "dockplan/solver/collision/clearance.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/transport/docking_node.hpp"
+#include "dockplan/transport/topic.hpp"
+#include "model_paths.hpp"
+
+namespace dockplan::apps {
+namespace {
+
+namespace docking = planner::docking;
+using Clock = std::chrono::steady_clock;
+
+// Simulated time moves on once the sample a step sent has arrived; a best-effort sample lost on
+// loopback (rare) must not stall the run, so each wait is bounded.
+constexpr auto kDeliveryTimeout = std::chrono::milliseconds(200);
+
+bool await(const std::function<std::uint64_t()>& count, std::uint64_t target) {
+  const auto deadline = Clock::now() + kDeliveryTimeout;
+  while (count() < target) {
+    if (Clock::now() > deadline) return false;
+    std::this_thread::yield();
+  }
+  return true;
+}
+
+// A reader that keeps the newest sample and counts them.
+template <class PubSub>
+class Latest {
+ public:
+  using Sample = typename PubSub::type;
+  Latest(transport::Participant& p, std::string_view topic, const transport::TopicQos& qos)
+      : reader_(p, topic, qos, [this](Sample& s, const eprosima::fastdds::dds::SampleInfo&) {
+          std::lock_guard lock(mutex_);
+          sample_ = s;
+          ++count_;
+        }) {}
+  std::uint64_t count() const {
+    std::lock_guard lock(mutex_);
+    return count_;
+  }
+  Sample get() const {
+    std::lock_guard lock(mutex_);
+    return sample_;
+  }
+  const transport::MatchedPeers& matched() const { return reader_.matched(); }
+
+ private:
+  mutable std::mutex mutex_;
+  Sample sample_;
+  std::uint64_t count_ = 0;
+  transport::Reader<PubSub> reader_;
+};
+
+void wait_matched(const transport::MatchedPeers& peers, std::size_t count, const char* what) {
+  if (!peers.wait_for_count(count, Clock::now() + std::chrono::seconds(15))) {
+    throw std::runtime_error(std::string("loopback DDS: ") + what + " never matched");
+  }
+}
+
+planner::Analysis load_analysis(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
+                                const planner::Study& study, const std::filesystem::path& model) {
+  planner::Analysis analysis = planner::analyze(chain, clearance, study, {});
+  analysis.model_sha256 = planner::file_sha256(model);
+  return analysis;
+}
+
+}  // namespace
+
+SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::filesystem::path& default_model_file,
+                            const std::filesystem::path& default_study_file, const SimOptions& options) {
+  const auto wall0 = Clock::now();
+  hardware::Scenario scenario = scenario_in;
+  if (!std::isnan(options.lateral_velocity_mps)) scenario.path.lateral_velocity_mps = options.lateral_velocity_mps;
+  const std::filesystem::path model = scenario.model.empty() ? default_model_file : scenario.model;
+  const std::filesystem::path study_file = scenario.study.empty() ? default_study_file : scenario.study;
+  if (!(options.control_rate_hz >= 1.0 && options.control_rate_hz <= 1000.0)) {
+    throw std::invalid_argument("--rate = " + std::to_string(options.control_rate_hz) + ": must be in [1, 1000] Hz");
+  }
+  const double ratio = options.bridge_rate_hz / options.control_rate_hz;
+  const int cycles_per_tick = static_cast<int>(std::lround(ratio));
+  if (cycles_per_tick < 1 || std::abs(ratio - cycles_per_tick) > 1e-9) {
+    throw std::invalid_argument("the bridge rate " + std::to_string(options.bridge_rate_hz) +
+                                " Hz must be a whole multiple of the control rate " +
+                                std::to_string(options.control_rate_hz) + " Hz");
+  }
+
+  const auto chain = solver::KinematicChain::FromUrdfFile(model);
+  const planner::Study study = planner::load_study(study_file);
+  std::optional<solver::ClearanceModel> clearance;
+  if (study.collision_checking) {
+    clearance = solver::ClearanceModel::Load(chain, model, solver::ClearanceModel::default_srdf(model));
+  }
+  const planner::Analysis analysis = load_analysis(chain, clearance ? &*clearance : nullptr, study, model);
+  const Eigen::Vector3d ref =
+      scenario.reference_point_m.value_or(chain.X_R_fixed(study.reference_link).translation());
+  scenario.reference_point_m = ref;
+  hardware::Validate(scenario);
+  const hardware::PathFrame frame = hardware::MakePathFrame(scenario.path.heading_rad, scenario.path.pitch_rad);
+
+  // Devices.
+  const std::string arm_file = options.arm_config.empty() ? (models_dir() / "hitl_4dof.pid.yaml").string()
+                                                          : options.arm_config;
+  hardware::SimulatedArmConfig arm_config = hardware::LoadSimulatedArmConfig(arm_file, options.preset);
+  arm_config.seed += options.seed_offset;
+  hardware::SimulatedArm arm(hardware::ArmAxes(chain), arm_config, scenario.arm_start_rad);
+  auto gantry = hardware::MakeSimulatedGantry(scenario.gantry, hardware::PathTruth(scenario.path, ref, 0.0).position_m);
+  hardware::AcousticSensor sensor(scenario.sensor, scenario.seed + options.seed_offset);
+
+  // The planner.
+  docking::ControllerOptions controller_options;
+  controller_options.rate_hz = options.control_rate_hz;
+  // A fix every 1/rate after latency; two in a row may drop out before the state is stale.
+  controller_options.state_timeout_s =
+      std::max(0.5, 2.5 / scenario.sensor.rate_hz + scenario.sensor.latency_s);
+  docking::DockingController controller(chain, analysis, clearance ? &*clearance : nullptr, controller_options);
+
+  // One participant per role.
+  transport::ParticipantOptions dds = options.dds;
+  transport::Participant planner_participant(dds, "sim planner");
+  transport::Participant bridge_participant(dds, "sim arm bridge");
+  transport::Participant gantry_participant(dds, "sim gantry");
+  transport::Participant sensor_participant(dds, "sim sensor");
+  transport::Participant operator_participant(dds, "sim operator");
+  transport::Participant logger_participant(dds, "sim logger");
+
+  transport::DockingNodeOptions node_options;
+  node_options.rate_hz = options.control_rate_hz;
+  node_options.drive_clock_externally = true;
+  transport::DockingNode node(planner_participant, controller, node_options, analysis.model_sha256);
+  hardware::BridgeOptions bridge_options;
+  bridge_options.gate.extrapolate = !options.zero_order_hold;
+  bridge_options.gate.watchdog_s =
+      options.watchdog_s > 0.0 ? options.watchdog_s : std::max(0.1, 2.5 / options.control_rate_hz);
+  hardware::ArmBridge arm_bridge(bridge_participant, arm, bridge_options);
+  hardware::BridgeOptions gantry_options;
+  gantry_options.gate.watchdog_s = 0.1;
+  hardware::GantryBridge gantry_bridge(gantry_participant, *gantry, gantry_options);
+  transport::Writer<msg::GantrySetpointPubSubType> scenario_writer(gantry_participant, transport::topics::kGantrySetpoint,
+                                                                   transport::qos::kState);
+  Latest<msg::GantryStatePubSubType> sensor_truth(sensor_participant, transport::topics::kGantryState,
+                                                  transport::qos::kState);
+  transport::Writer<msg::AuvStatePubSubType> sensor_writer(sensor_participant, transport::topics::kAuvState,
+                                                           transport::qos::kStream);
+  Latest<msg::JointSetpointPubSubType> logged_setpoints(logger_participant, transport::topics::kJointSetpoint,
+                                                        transport::qos::kStream);
+  transport::CommandClient client(operator_participant);
+
+  wait_matched(scenario_writer.matched(), 1, "gantry setpoint → gantry bridge");
+  wait_matched(sensor_truth.matched(), 1, "gantry state → sensor");
+  wait_matched(sensor_writer.matched(), 1, "auv_state → planner");
+  wait_matched(node.setpoint_readers(), 2, "joint_setpoint → bridge and logger");
+  wait_matched(node.joint_state_writers(), 1, "joint_states → planner");
+  if (!client.wait_for_service(std::chrono::seconds(15))) throw std::runtime_error("the command service never matched");
+
+  if (auto r = arm_bridge.start(0.0); !r.ok()) throw std::runtime_error("arm: " + r.message);
+  if (auto r = gantry_bridge.start(0.0); !r.ok()) throw std::runtime_error("gantry: " + r.message);
+
+  SimSummary out;
+  out.scenario = scenario.name;
+  out.lateral_velocity_mps = scenario.path.lateral_velocity_mps;
+  for (const auto& j : chain.joints()) out.joint_names.push_back(j.name);
+  const double dt = 1.0 / options.bridge_rate_hz;
+  bool started = false;
+  double start_s = 0.0;
+  double latest_fix[3] = {std::nan(""), std::nan(""), std::nan("")};
+  double tracking_sum = 0.0, path_sum = 0.0;
+  std::uint64_t tracked = 0;
+  msg::GantrySetpoint gantry_sp;
+  gantry_sp.axes({"x", "y", "z"});
+  msg::AuvState auv;
+  const auto wall_start = Clock::now();
+  for (std::uint64_t k = 0;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (options.realtime) std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t));
+    // 1. The scenario commands the gantry along the path (clamped to its axes).
+    const hardware::VehicleTruth path = hardware::PathTruth(scenario.path, ref, t);
+    std::vector<double> p(3), v(3);
+    for (int i = 0; i < 3; ++i) {
+      const auto a = static_cast<std::size_t>(i);
+      p[a] = std::clamp(path.position_m[i], scenario.gantry.lower_m[a], scenario.gantry.upper_m[a]);
+      v[a] = std::clamp(path.velocity_mps[i], -scenario.gantry.max_velocity_mps, scenario.gantry.max_velocity_mps);
+    }
+    gantry_sp.seq(k);
+    gantry_sp.position(p);
+    gantry_sp.velocity(v);
+    const auto gantry_received = gantry_bridge.counters().received;
+    scenario_writer.write(gantry_sp);
+    await([&] { return gantry_bridge.counters().received; }, gantry_received + 1);
+    // 2. The gantry moves and reports where the mock-up is.
+    const auto truth_count = sensor_truth.count();
+    gantry_bridge.cycle(t, k == 0 ? 0.0 : dt);
+    await([&] { return sensor_truth.count(); }, truth_count + 1);
+    const msg::GantryState gs = sensor_truth.get();
+    hardware::VehicleTruth truth;
+    truth.time_s = t;
+    truth.orientation = frame.body;
+    if (gs.position().size() == 3) {
+      truth.position_m = {gs.position()[0], gs.position()[1], gs.position()[2]};
+      truth.velocity_mps = {gs.velocity()[0], gs.velocity()[1], gs.velocity()[2]};
+    }
+    // 3. The sensor pings and its fixes go to the planner.
+    for (const auto& fix : sensor.update(truth)) {
+      hardware::ToAuvState(fix, 0.0, &auv);
+      const auto states = node.counters().vehicle_states;
+      sensor_writer.write(auv);
+      await([&] { return node.counters().vehicle_states; }, states + 1);
+      for (int i = 0; i < 3; ++i) latest_fix[i] = fix.position_m[i];
+      ++out.fixes;
+    }
+    // 4. The arm's bridge: device read (the arm integrates to t at 1 kHz), setpoint, state.
+    const auto joint_states = node.counters().joint_states;
+    arm_bridge.cycle(t, k == 0 ? 0.0 : dt);
+    await([&] { return node.counters().joint_states; }, joint_states + 1);
+    // 5. The planner ticks at its own rate.
+    if (k % static_cast<std::uint64_t>(cycles_per_tick) == 0) {
+      const auto written = node.counters().setpoints;
+      const auto received = arm_bridge.counters().received;
+      node.step(t);
+      if (node.counters().setpoints > written) {
+        await([&] { return arm_bridge.counters().received; }, received + 1);
+      }
+    }
+    // 6. The operator starts the docking; simulated time waits for the preparation solve.
+    if (!started && t >= options.start_after_s) {
+      const auto result = client.send(msg::CommandRequest_Constants::START, scenario.path.heading_rad,
+                                      scenario.path.pitch_rad, std::chrono::seconds(10));
+      if (result.call != transport::CallStatus::kOk || !result.accepted) {
+        throw std::runtime_error("START refused: " + (result.call != transport::CallStatus::kOk
+                                                          ? std::string(transport::to_string(result.call))
+                                                          : result.message));
+      }
+      started = true;
+      start_s = t;
+      while (controller.preparation_solving()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    // 7. Log, and stop at DOCKED, FALLBACK or the time limit.
+    const docking::StatusSnapshot status = controller.status();
+    SimLogRow row;
+    row.t_s = t;
+    row.phase = static_cast<int>(status.phase);
+    for (int i = 0; i < 3; ++i) {
+      row.truth[i] = truth.position_m[i];
+      row.fix[i] = latest_fix[i];
+    }
+    row.tracking_error_m = status.tracking_error_m;
+    Eigen::VectorXd q(chain.dof());
+    for (int i = 0; i < chain.dof(); ++i) q[i] = arm.true_position()[static_cast<std::size_t>(i)];
+    // The true docking point: where the vehicle's grasp point will be when it reaches the TCP's
+    // along-path position (the scenario's path, known here and hidden from the planner).
+    const Eigen::Vector3d tcp = chain.X_RT(q).translation();
+    const double ahead_s = (tcp - path.position_m).dot(frame.d) / scenario.path.approach_speed_mps;
+    const Eigen::Vector3d r = tcp - hardware::PathTruth(scenario.path, ref, t + ahead_s).position_m;
+    row.path_error_m = (r - r.dot(frame.d) * frame.d).norm();
+    for (int i = 0; i < 3; ++i) row.tcp[i] = tcp[i];
+    row.setpoint = logged_setpoints.get().position();
+    row.joints = arm.position();
+    if (status.phase == docking::Phase::kServoing || status.phase == docking::Phase::kDocking) {
+      tracking_sum += status.tracking_error_m;
+      path_sum += row.path_error_m;
+      out.tracking_max_m = std::max(out.tracking_max_m, status.tracking_error_m);
+      ++tracked;
+    }
+    out.log.push_back(std::move(row));
+    out.phase = std::string(docking::to_string(status.phase));
+    out.reason = status.reason;
+    out.simulated_s = t;
+    if (status.phase == docking::Phase::kDocked) {
+      out.docked = true;
+      out.time_to_capture_s = t - start_s;
+      break;
+    }
+    if (status.phase == docking::Phase::kFallback || t >= scenario.duration_s) break;
+  }
+  if (!out.docked && out.phase != "FALLBACK") out.reason = "time limit " + std::to_string(scenario.duration_s) + " s: " + out.reason;
+  out.tracking_mae_m = tracked > 0 ? tracking_sum / static_cast<double>(tracked) : 0.0;
+  out.path_error_mae_m = tracked > 0 ? path_sum / static_cast<double>(tracked) : 0.0;
+  out.limit_violations = arm_bridge.counters().refused + arm.position_stop_steps();
+  out.dropouts = sensor.dropouts();
+  out.outliers = sensor.outliers();
+  arm_bridge.stop();
+  gantry_bridge.stop();
+  out.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return out;
+}
+
+std::string SummaryJson(const SimSummary& s) {
+  nlohmann::json j;
+  j["scenario"] = s.scenario;
+  j["docked"] = s.docked;
+  j["phase"] = s.phase;
+  j["reason"] = s.reason;
+  j["tracking_mae_m"] = s.tracking_mae_m;
+  j["tracking_max_m"] = s.tracking_max_m;
+  j["path_error_mae_m"] = s.path_error_mae_m;
+  j["time_to_capture_s"] = s.docked ? nlohmann::json(s.time_to_capture_s) : nlohmann::json(nullptr);
+  j["limit_violations"] = s.limit_violations;
+  j["lateral_velocity_mps"] = s.lateral_velocity_mps;
+  j["simulated_s"] = s.simulated_s;
+  j["wall_s"] = s.wall_s;
+  j["sensor"] = {{"fixes", s.fixes}, {"dropouts", s.dropouts}, {"outliers", s.outliers}};
+  return j.dump(2);
+}
+
+namespace {
+
+const char* kPhaseColours[] = {"#dddddd", "#fde68a", "#bfdbfe", "#bbf7d0", "#22c55e", "#fca5a5", "#9ca3af"};
+const char* kPhaseNames[] = {"IDLE", "PREPARATION", "SERVOING", "DOCKING", "DOCKED", "FALLBACK", "SHUTDOWN"};
+
+void write_svg(const SimSummary& s, std::ostream& out) {
+  const double W = 900, H = 420, left = 70, right = 20, top = 40, bottom = 70;
+  const double t_end = std::max(s.simulated_s, 1e-3);
+  double e_max = 0.01;
+  for (const auto& r : s.log) e_max = std::max({e_max, r.tracking_error_m, r.path_error_m});
+  e_max = std::min(e_max, 1.0);
+  const auto X = [&](double t) { return left + (W - left - right) * t / t_end; };
+  const auto Y = [&](double e) { return top + (H - top - bottom) * (1.0 - std::min(e, e_max) / e_max); };
+  char buf[256];
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"20\" font-size=\"14\">dockplan sim %s: tracking error and phase (docked: %s)</text>\n",
+                left, s.scenario.c_str(), s.docked ? "yes" : "no");
+  out << buf;
+  // Phase bands under the plot.
+  for (std::size_t i = 0; i < s.log.size();) {
+    std::size_t j = i;
+    while (j < s.log.size() && s.log[j].phase == s.log[i].phase) ++j;
+    const double t1 = j < s.log.size() ? s.log[j].t_s : t_end;
+    std::snprintf(buf, sizeof buf, "<rect x=\"%.2f\" y=\"%g\" width=\"%.2f\" height=\"14\" fill=\"%s\"/>\n", X(s.log[i].t_s),
+                  H - bottom + 22, std::max(0.5, X(t1) - X(s.log[i].t_s)), kPhaseColours[std::clamp(s.log[i].phase, 0, 6)]);
+    out << buf;
+    i = j;
+  }
+  for (int p = 0; p < 7; ++p) {
+    std::snprintf(buf, sizeof buf, "<rect x=\"%g\" y=\"%g\" width=\"10\" height=\"10\" fill=\"%s\"/><text x=\"%g\" y=\"%g\">%s</text>\n",
+                  left + 110.0 * p, H - 18.0, kPhaseColours[p], left + 110.0 * p + 14, H - 9.0, kPhaseNames[p]);
+    out << buf;
+  }
+  // Axes and grid.
+  std::snprintf(buf, sizeof buf, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"#444\"/>\n", left, top,
+                W - left - right, H - top - bottom);
+  out << buf;
+  for (int g = 0; g <= 4; ++g) {
+    const double e = e_max * g / 4.0;
+    std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%.1f\" text-anchor=\"end\">%.0f mm</text>\n", left - 6, Y(e) + 4, 1000.0 * e);
+    out << buf;
+  }
+  for (int g = 0; g <= 5; ++g) {
+    const double t = t_end * g / 5.0;
+    std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%g\" text-anchor=\"middle\">%.1f s</text>\n", X(t), H - bottom + 15, t);
+    out << buf;
+  }
+  const auto polyline = [&](const char* colour, const std::function<double(const SimLogRow&)>& value) {
+    out << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\" points=\"";
+    for (const auto& r : s.log) {
+      if (r.phase != 2 && r.phase != 3) continue;  // errors mean something while servoing
+      std::snprintf(buf, sizeof buf, "%.2f,%.2f ", X(r.t_s), Y(value(r)));
+      out << buf;
+    }
+    out << "\"/>\n";
+  };
+  polyline("#1d4ed8", [](const SimLogRow& r) { return r.tracking_error_m; });
+  polyline("#dc2626", [](const SimLogRow& r) { return r.path_error_m; });
+  std::snprintf(buf, sizeof buf,
+                "<text x=\"%g\" y=\"%g\" fill=\"#1d4ed8\">tracking error (TCP to predicted grasp point), MAE %.1f mm</text>\n"
+                "<text x=\"%g\" y=\"%g\" fill=\"#dc2626\">true error (TCP to the true docking point), MAE %.1f mm</text>\n",
+                left + 10, top + 16, 1000.0 * s.tracking_mae_m, left + 10, top + 32, 1000.0 * s.path_error_mae_m);
+  out << buf << "</svg>\n";
+}
+
+}  // namespace
+
+void WriteSimOutputs(const SimSummary& s, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "log.csv");
+    csv << "t_s,phase,truth_x_m,truth_y_m,truth_z_m,fix_x_m,fix_y_m,fix_z_m,tcp_x_m,tcp_y_m,tcp_z_m,tracking_error_m,"
+           "true_error_m";
+    for (const auto& n : s.joint_names) csv << ",setpoint_" << n << "_rad";
+    for (const auto& n : s.joint_names) csv << ",joint_" << n << "_rad";
+    csv << '\n';
+    char buf[64];
+    for (const auto& r : s.log) {
+      std::snprintf(buf, sizeof buf, "%.3f,%s", r.t_s, kPhaseNames[std::clamp(r.phase, 0, 6)]);
+      csv << buf;
+      for (double x : {r.truth[0], r.truth[1], r.truth[2], r.fix[0], r.fix[1], r.fix[2], r.tcp[0], r.tcp[1], r.tcp[2],
+                       r.tracking_error_m, r.path_error_m}) {
+        std::snprintf(buf, sizeof buf, ",%.6f", x);
+        csv << buf;
+      }
+      for (std::size_t i = 0; i < s.joint_names.size(); ++i) {
+        std::snprintf(buf, sizeof buf, ",%.6f", i < r.setpoint.size() ? r.setpoint[i] : std::nan(""));
+        csv << buf;
+      }
+      for (std::size_t i = 0; i < s.joint_names.size(); ++i) {
+        std::snprintf(buf, sizeof buf, ",%.6f", i < r.joints.size() ? r.joints[i] : std::nan(""));
+        csv << buf;
+      }
+      csv << '\n';
+    }
+  }
+  std::ofstream(dir / "summary.json") << SummaryJson(s) << '\n';
+  std::ofstream svg(dir / "tracking.svg");
+  write_svg(s, svg);
+}
+
+}  // namespace dockplan::apps

@@ -1,0 +1,78 @@
+#pragma once
+// The simulated lab docking run behind `dockplan sim` and `dockplan sim-sweep`: in one process,
+// one loopback DDS participant per role — the planner (DockingController + DockingNode), the arm's
+// bridge with the simulated arm, the gantry's bridge with its scenario, the acoustic sensor, the
+// operator who sends START, and a logger — stepped on one simulated clock.
+
+#include <cstdint>
+#include <limits>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dockplan/hardware/scenario.hpp"
+#include "dockplan/transport/participant.hpp"
+
+namespace dockplan::apps {
+
+/// How to run a scenario; defaults in brackets.
+struct SimOptions {
+  /// Simulated-arm file (PID presets, actuator) ["": models/hitl_4dof.pid.yaml].
+  std::string arm_config;
+  std::string preset;               ///< PID preset ["": the file's]
+  double control_rate_hz = 100.0;   ///< the controller's tick rate, Hz [100]
+  double bridge_rate_hz = 100.0;    ///< bridge cycles (device read/write, states published), Hz [100]
+  bool zero_order_hold = false;     ///< the bridge holds positions between setpoints [false]
+  double watchdog_s = 0.0;          ///< the bridge's watchdog, s [0: 0.1, or 2.5 control periods if longer]
+  /// Keep wall time (HITL); off: as fast as DDS delivery allows [false].
+  bool realtime = false;
+  double start_after_s = 0.2;       ///< START is sent at this simulated time, s [0.2]
+  std::uint64_t seed_offset = 0;    ///< added to the scenario's and the arm's seeds (repetitions) [0]
+  /// Scenario overrides (sweeps): lateral velocity, m/s; NaN keeps the scenario's.
+  double lateral_velocity_mps = std::numeric_limits<double>::quiet_NaN();
+  transport::ParticipantOptions dds;
+};
+
+/// One row of the run's log (every bridge cycle).
+struct SimLogRow {
+  double t_s = 0.0;
+  int phase = 0;
+  double truth[3] = {0, 0, 0};      ///< mock-up grasp point (the gantry's true position), m
+  double fix[3] = {0, 0, 0};        ///< the latest sensor fix delivered, m
+  double tcp[3] = {0, 0, 0};        ///< the arm's true TCP position, m
+  double tracking_error_m = 0.0;    ///< the controller's: TCP to predicted grasp point, m
+  double path_error_m = 0.0;        ///< truth: TCP to the true docking point (across the path), m
+  std::vector<double> setpoint;     ///< the latest joint setpoint, rad
+  std::vector<double> joints;       ///< the arm's measured joint positions, rad
+};
+
+/// What a run came to (summary.json).
+struct SimSummary {
+  std::string scenario;
+  bool docked = false;
+  std::string phase;
+  std::string reason;
+  double tracking_mae_m = 0.0;    ///< mean of the controller's tracking error while servoing, m
+  double tracking_max_m = 0.0;
+  double path_error_mae_m = 0.0;  ///< mean true error (TCP to the true docking point) while servoing, m
+  double time_to_capture_s = -1.0;  ///< START → DOCKED, simulated s; -1 when not docked
+  std::uint64_t limit_violations = 0;  ///< setpoints the bridge refused + arm position-stop steps
+  double lateral_velocity_mps = 0.0;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  std::uint64_t fixes = 0, dropouts = 0, outliers = 0;
+  std::vector<std::string> joint_names;
+  std::vector<SimLogRow> log;
+};
+
+/// Runs the scenario. model/study: used when the scenario names none. Throws with a message
+/// naming the file or option on bad input.
+SimSummary RunLabSimulation(const hardware::Scenario& scenario, const std::filesystem::path& model,
+                            const std::filesystem::path& study, const SimOptions& options);
+
+/// Writes log.csv, summary.json and tracking.svg into dir.
+void WriteSimOutputs(const SimSummary& summary, const std::filesystem::path& dir);
+/// summary.json's content.
+std::string SummaryJson(const SimSummary& summary);
+
+}  // namespace dockplan::apps
