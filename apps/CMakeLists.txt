@@ -1,7 +1,7 @@
 # The dockplan executable: main.cpp dispatches, each *_command.cpp is one subcommand.
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dockplan ${app_sources})
-target_link_libraries(dockplan PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json orocos-kdl)
+target_link_libraries(dockplan PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json orocos-kdl yaml-cpp)
 foreach(module solver planner transport hardware)
   if(TARGET dockplan_${module})
     target_link_libraries(dockplan PRIVATE dockplan::${module})

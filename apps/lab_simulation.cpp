@@ -100,6 +100,9 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   const auto wall0 = Clock::now();
   hardware::Scenario scenario = scenario_in;
   if (!std::isnan(options.lateral_velocity_mps)) scenario.path.lateral_velocity_mps = options.lateral_velocity_mps;
+  if (!std::isnan(options.drift_centre_s)) {
+    scenario.path.start_offset_m.x() = -scenario.path.lateral_velocity_mps * options.drift_centre_s;
+  }
   const std::filesystem::path model = scenario.model.empty() ? default_model_file : scenario.model;
   const std::filesystem::path study_file = scenario.study.empty() ? default_study_file : scenario.study;
   if (!(options.control_rate_hz >= 1.0 && options.control_rate_hz <= 1000.0)) {

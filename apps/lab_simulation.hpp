@@ -30,6 +30,10 @@ struct SimOptions {
   std::uint64_t seed_offset = 0;    ///< added to the scenario's and the arm's seeds (repetitions) [0]
   /// Scenario overrides (sweeps): lateral velocity, m/s; NaN keeps the scenario's.
   double lateral_velocity_mps = std::numeric_limits<double>::quiet_NaN();
+  /// ... and the time at which the drift crosses the path's start offset v0 line (u = 0), s: the
+  /// start offset u0 becomes −lateral_velocity·drift_centre_s, so every lateral speed of a sweep
+  /// passes the region's centre at the same time; NaN keeps the scenario's u0.
+  double drift_centre_s = std::numeric_limits<double>::quiet_NaN();
   transport::ParticipantOptions dds;
 };
 

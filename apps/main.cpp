@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
       dockplan::apps::add_vehicle_command(app),
       dockplan::apps::add_bridge_command(app),
       dockplan::apps::add_sim_command(app),
+      dockplan::apps::add_sim_sweep_command(app),
   };
 
   try {
