@@ -196,6 +196,7 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   double start_s = 0.0;
   double latest_fix[3] = {std::nan(""), std::nan(""), std::nan("")};
   double tracking_sum = 0.0, path_sum = 0.0;
+  double servoing_since_s = -1.0;
   std::uint64_t tracked = 0;
   msg::GantrySetpoint gantry_sp;
   gantry_sp.axes({"x", "y", "z"});
@@ -286,7 +287,11 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
     for (int i = 0; i < 3; ++i) row.tcp[i] = tcp[i];
     row.setpoint = logged_setpoints.get().position();
     row.joints = arm.position();
-    if (status.phase == docking::Phase::kServoing || status.phase == docking::Phase::kDocking) {
+    if (status.phase == docking::Phase::kServoing && servoing_since_s < 0.0) servoing_since_s = t;
+    // The errors count once the arm has converged from the nominal pose onto the predicted path:
+    // after the controller's own grace period, as its tracking-error bound does.
+    const bool converged = servoing_since_s >= 0.0 && t - servoing_since_s >= controller_options.tracking_error_grace_s;
+    if ((status.phase == docking::Phase::kServoing || status.phase == docking::Phase::kDocking) && converged) {
       tracking_sum += status.tracking_error_m;
       path_sum += row.path_error_m;
       out.tracking_max_m = std::max(out.tracking_max_m, status.tracking_error_m);

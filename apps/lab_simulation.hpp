@@ -56,7 +56,10 @@ struct SimSummary {
   bool docked = false;
   std::string phase;
   std::string reason;
-  double tracking_mae_m = 0.0;    ///< mean of the controller's tracking error while servoing, m
+  /// Mean of the controller's tracking error while servoing and docking, from the end of the
+  /// controller's tracking_error_grace_s (2 s) after SERVOING began (the convergence from the
+  /// nominal pose is not tracking), m; tracking_max_m likewise.
+  double tracking_mae_m = 0.0;
   double tracking_max_m = 0.0;
   double path_error_mae_m = 0.0;  ///< mean true error (TCP to the true docking point) while servoing, m
   double time_to_capture_s = -1.0;  ///< START → DOCKED, simulated s; -1 when not docked
