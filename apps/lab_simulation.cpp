@@ -317,6 +317,7 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   arm_bridge.stop();
   gantry_bridge.stop();
   out.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  out.wall_loop_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   return out;
 }
 
@@ -334,6 +335,7 @@ std::string SummaryJson(const SimSummary& s) {
   j["lateral_velocity_mps"] = s.lateral_velocity_mps;
   j["simulated_s"] = s.simulated_s;
   j["wall_s"] = s.wall_s;
+  j["wall_loop_s"] = s.wall_loop_s;
   j["sensor"] = {{"fixes", s.fixes}, {"dropouts", s.dropouts}, {"outliers", s.outliers}};
   return j.dump(2);
 }

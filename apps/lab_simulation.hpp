@@ -66,7 +66,8 @@ struct SimSummary {
   std::uint64_t limit_violations = 0;  ///< setpoints the bridge refused + arm position-stop steps
   double lateral_velocity_mps = 0.0;
   double simulated_s = 0.0;
-  double wall_s = 0.0;
+  double wall_s = 0.0;       ///< the whole run: analysis, discovery, simulation, s
+  double wall_loop_s = 0.0;  ///< the simulation loop alone (START's preparation solve included), s
   std::uint64_t fixes = 0, dropouts = 0, outliers = 0;
   std::vector<std::string> joint_names;
   std::vector<SimLogRow> log;
