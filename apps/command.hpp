@@ -29,5 +29,6 @@ Command add_vehicle_command(CLI::App& app);
 Command add_bridge_command(CLI::App& app);
 Command add_sim_command(CLI::App& app);
 Command add_sim_sweep_command(CLI::App& app);
+Command add_sim_montecarlo_command(CLI::App& app);
 
 }  // namespace dockplan::apps

@@ -101,8 +101,10 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   hardware::Scenario scenario = scenario_in;
   if (!std::isnan(options.lateral_velocity_mps)) scenario.path.lateral_velocity_mps = options.lateral_velocity_mps;
   if (!std::isnan(options.drift_centre_s)) {
-    scenario.path.start_offset_m.x() = -scenario.path.lateral_velocity_mps * options.drift_centre_s;
+    const double u = std::isnan(options.crossing_u_m) ? 0.0 : options.crossing_u_m;
+    scenario.path.start_offset_m.x() = u - scenario.path.lateral_velocity_mps * options.drift_centre_s;
   }
+  if (!std::isnan(options.crossing_v_m)) scenario.path.start_offset_m.y() = options.crossing_v_m;
   const std::filesystem::path model = scenario.model.empty() ? default_model_file : scenario.model;
   const std::filesystem::path study_file = scenario.study.empty() ? default_study_file : scenario.study;
   if (!(options.control_rate_hz >= 1.0 && options.control_rate_hz <= 1000.0)) {

@@ -34,6 +34,10 @@ struct SimOptions {
   /// start offset u0 becomes −lateral_velocity·drift_centre_s, so every lateral speed of a sweep
   /// passes the region's centre at the same time; NaN keeps the scenario's u0.
   double drift_centre_s = std::numeric_limits<double>::quiet_NaN();
+  /// The path (u, v), m, the drift crosses at drift_centre_s (u0 = u − lateral·drift_centre_s,
+  /// v0 = v); NaN: (0, scenario's v0).
+  double crossing_u_m = std::numeric_limits<double>::quiet_NaN();
+  double crossing_v_m = std::numeric_limits<double>::quiet_NaN();
   transport::ParticipantOptions dds;
 };
 

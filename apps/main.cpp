@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
       dockplan::apps::add_bridge_command(app),
       dockplan::apps::add_sim_command(app),
       dockplan::apps::add_sim_sweep_command(app),
+      dockplan::apps::add_sim_montecarlo_command(app),
   };
 
   try {
