@@ -1,10 +1,12 @@
 // dockplan sim-montecarlo: a Monte Carlo check of the docking guarantee (issue 10, item 8). Random
-// paths P in the guaranteed region Q with lateral speeds up to m(P) must dock; just outside the
+// paths P in the guaranteed region Q with lateral speeds up to m(P), drifting no farther than d_th
+// from P while the arm servoes, must dock; just outside the
 // guarantee (1.2–2 m(P)) they need not. Run for both metrics: the paper's (infinite joint
 // acceleration) and the acceleration-aware one, to show which guarantee holds on an arm with
 // finite acceleration. Every run is a full `dockplan sim` of the scenario with the drift crossing
 // P at --drift-centre-s; the controller runs at its defaults.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +20,7 @@
 
 #include "command.hpp"
 #include "dds_options.hpp"
+#include "dockplan/hardware/config_error.hpp"
 #include "dockplan/hardware/scenario.hpp"
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/study.hpp"
@@ -33,7 +36,8 @@ struct MonteCarloArgs {
   std::string scenario;
   int runs = 20;
   std::uint64_t seed = 1;
-  double drift_centre_s = 6.0;
+  double drift_centre_s = 5.5;
+  double window_s = 2.5;
   std::string out = "dockplan-montecarlo";
   DdsFlags dds;
 };
@@ -86,11 +90,15 @@ int montecarlo(const MonteCarloArgs& args) {
       std::uniform_int_distribution<std::size_t> pick(0, q.size() - 1);
       std::uniform_real_distribution<double> fraction(inside ? 0.0 : 1.2, inside ? 1.0 : 2.0);
       std::bernoulli_distribution sign(0.5);
-      int docked = 0;
+      int docked = 0, skipped = 0;
       std::map<std::string, int> failures;
       for (int r = 0; r < args.runs; ++r) {
         const Candidate& p = q[pick(rng)];
-        const double lateral = (sign(rng) ? 1.0 : -1.0) * fraction(rng) * p.metric;
+        double speed = fraction(rng) * p.metric;
+        // Inside the guarantee the path also stays within d_th of P while the arm servoes
+        // (drift_centre ± window): the metric promises nothing about farther paths.
+        if (inside) speed = std::min(speed, study.d_th_m / args.window_s);
+        const double lateral = (sign(rng) ? 1.0 : -1.0) * speed;
         SimOptions o;
         o.dds = dds;
         o.lateral_velocity_mps = lateral;
@@ -101,9 +109,11 @@ int montecarlo(const MonteCarloArgs& args) {
         SimSummary s;
         try {
           s = RunLabSimulation(scenario, model, study_file, o);
-        } catch (const std::exception& e) {
-          s.phase = "ERROR";
-          s.reason = e.what();
+        } catch (const hardware::ConfigError&) {
+          ++skipped;  // the drawn start lies beyond the gantry's axes: not a docking attempt
+          --r;
+          if (skipped > 10 * args.runs) throw std::runtime_error("too many draws start outside the gantry's axes");
+          continue;
         }
         if (s.docked) {
           ++docked;
@@ -119,8 +129,9 @@ int montecarlo(const MonteCarloArgs& args) {
         csv << line;
         std::fprintf(stderr, "dockplan sim-montecarlo: %s", line);
       }
-      std::printf("%-20s %-28s %4d/%-4d %7.1f %%\n", metric, inside ? "inside: |lateral| <= m(P)" : "outside: 1.2-2 m(P)", docked,
-                  args.runs, 100.0 * docked / args.runs);
+      std::printf("%-20s %-28s %4d/%-4d %7.1f %%  (%d draws outside the gantry redrawn)\n", metric,
+                  inside ? "inside: |lateral| <= m(P)" : "outside: 1.2-2 m(P)", docked, args.runs, 100.0 * docked / args.runs,
+                  skipped);
       for (const auto& [why, n] : failures) std::printf("%20s   %d x %s\n", "", n, why.c_str());
     }
   }
@@ -137,6 +148,10 @@ Command add_sim_montecarlo_command(CLI::App& app) {
   sub->add_option("--runs", args->runs, "runs per metric and class")->capture_default_str();
   sub->add_option("--seed", args->seed, "seed of the path and speed draws")->capture_default_str();
   sub->add_option("--drift-centre-s", args->drift_centre_s, "the drift crosses the drawn path this long after the start, s")
+      ->capture_default_str();
+  sub->add_option("--window-s", args->window_s,
+                  "inside the guarantee the drift stays within d_th of P for ± this long around the crossing, s "
+                  "(caps the lateral speed at d_th / window)")
       ->capture_default_str();
   sub->add_option("--out", args->out, "output folder: montecarlo.csv")->capture_default_str();
   add_dds_flags(sub, &args->dds);
