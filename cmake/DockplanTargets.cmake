@@ -47,6 +47,9 @@ function(dockplan_benchmark name)
   dockplan_warnings(${name})
   if(DOCKPLAN_BUILD_TESTS)
     add_test(NAME ${name}.smoke COMMAND ${name} --benchmark_min_time=0.001)
-    set_tests_properties(${name}.smoke PROPERTIES LABELS "benchmark-smoke")
+    # A case that reports an error (SkipWithError: it would not measure what it is named for)
+    # fails the smoke test; Google Benchmark itself still exits 0.
+    set_tests_properties(${name}.smoke PROPERTIES LABELS "benchmark-smoke"
+                         FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
   endif()
 endfunction()

@@ -31,43 +31,77 @@ solver::ApproachPath path(double u, double v) {
                               chain().X_R_fixed("base_link").translation());
 }
 
+// One path's multi-start solve. Ipopt runs only where the LM solutions leave a continuum to move
+// along (axis mode on this 5-joint arm) or the clearance rejected them: in full mode ipopt:8
+// runs none at this path (with or without clearance), so every case reports the Ipopt runs it
+// measured, and a case named for Ipopt that runs none is an error (failing the smoke test).
 void BM_SolveAll(benchmark::State& state) {
   solver::DockingPoseOptions options;
   options.constrained_attempts = static_cast<int>(state.range(0));
+  if (state.range(2)) options.mode = solver::OrientationMode::kAxis;
   const solver::DockingPoseSolver solver(chain(), state.range(1) ? &clearance() : nullptr, options);
   const auto p = path(0.1, 0.2);
   std::size_t poses = 0;
+  int ipopt_runs = 0;
   for (auto _ : state) {
     auto result = solver.solve_all(p);
     poses = result.poses.size();
+    ipopt_runs = result.constrained_solves;
     benchmark::DoNotOptimize(result);
   }
+  if (options.constrained_attempts > 0 && ipopt_runs == 0) {
+    state.SkipWithError("this case runs no Ipopt solve: it would measure the LM path only");
+  }
   state.counters["poses"] = static_cast<double>(poses);
+  state.counters["ipopt_runs"] = ipopt_runs;
 }
-BENCHMARK(BM_SolveAll)->ArgsProduct({{0, 8}, {0, 1}})->ArgNames({"ipopt", "clearance"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SolveAll)
+    ->ArgNames({"ipopt", "clearance", "axis"})
+    ->Args({0, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({0, 0, 1})
+    ->Args({8, 0, 1})
+    ->Args({8, 1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 // solve_all over a coarse grid (every 0.2 m over ±1.2 m), heading 180°, pitch 0°: the multi-start
-// seeding of the analysis. Reports the slowest path.
+// seeding of the analysis. Reports the slowest path and the Ipopt runs over the grid (the
+// analysis gives full mode on this arm no Ipopt attempts: its poses are isolated points).
 void BM_SolveAllGrid(benchmark::State& state) {
   solver::DockingPoseOptions options;
   options.constrained_attempts = static_cast<int>(state.range(0));
+  if (state.range(1)) options.mode = solver::OrientationMode::kAxis;
   const solver::DockingPoseSolver solver(chain(), nullptr, options);
   double slowest_ms = 0.0, su = 0.0, sv = 0.0;
+  int ipopt_runs = 0;
   for (auto _ : state) {
+    ipopt_runs = 0;
     for (int i = -6; i <= 6; ++i) {
       for (int j = -6; j <= 6; ++j) {
         const auto t0 = std::chrono::steady_clock::now();
-        benchmark::DoNotOptimize(solver.solve_all(path(0.2 * i, 0.2 * j)));
+        const solver::PathPoses result = solver.solve_all(path(0.2 * i, 0.2 * j));
+        benchmark::DoNotOptimize(result);
+        ipopt_runs += result.constrained_solves;
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         if (ms > slowest_ms) slowest_ms = ms, su = 0.2 * i, sv = 0.2 * j;
       }
     }
   }
+  if (options.constrained_attempts > 0 && ipopt_runs == 0) {
+    state.SkipWithError("this case runs no Ipopt solve: it would measure the LM path only");
+  }
   state.counters["slowest_ms"] = slowest_ms;
   state.counters["slowest_u"] = su;
   state.counters["slowest_v"] = sv;
+  state.counters["ipopt_runs"] = ipopt_runs;
 }
-BENCHMARK(BM_SolveAllGrid)->Arg(0)->Arg(8)->ArgName("ipopt")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SolveAllGrid)
+    ->ArgNames({"ipopt", "axis"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({8, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_SolveAllInfeasible(benchmark::State& state) {
   const solver::DockingPoseSolver solver(chain(), nullptr, {});

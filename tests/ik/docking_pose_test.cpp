@@ -323,6 +323,24 @@ TEST(DockingPose, ReachCheckNeverRejectsAPathWithADockingPose) {
   EXPECT_LE(farthest_m, reach_upper_bound(chain));
 }
 
+// solve_all says how many Ipopt runs it spent: none in full mode on this 5-joint arm without
+// clearance (its poses are isolated points, which Ipopt cannot move into the limits), some in axis
+// mode (a continuum). analysis_bench's Ipopt cases rely on this count.
+TEST(DockingPose, SolveAllCountsItsIpoptRuns) {
+  const ApproachPath path(ApproachDirection::FromDegrees(180, 0), 0.1, 0.2, reference_point());
+  DockingPoseOptions full;
+  full.constrained_attempts = 8;
+  EXPECT_EQ(DockingPoseSolver(reference_chain(), nullptr, full).solve_all(path).constrained_solves, 0);
+  DockingPoseOptions axis = full;
+  axis.mode = OrientationMode::kAxis;
+  const PathPoses result = DockingPoseSolver(reference_chain(), nullptr, axis).solve_all(path);
+  EXPECT_GT(result.constrained_solves, 0);
+  EXPECT_LE(result.constrained_solves, 8);
+  DockingPoseOptions none = axis;
+  none.constrained_attempts = 0;
+  EXPECT_EQ(DockingPoseSolver(reference_chain(), nullptr, none).solve_all(path).constrained_solves, 0);
+}
+
 TEST(DockingPose, BadInputGetsClearErrors) {
   const DockingPoseSolver solver(reference_chain(), nullptr, DockingPoseOptions{});
   const ApproachPath path(ApproachDirection::FromDegrees(180, 0), 0.0, 0.1, reference_point());

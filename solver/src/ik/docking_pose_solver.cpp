@@ -275,6 +275,7 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
   const int attempts =
       worth_it ? std::min<int>(options_.constrained_attempts, static_cast<int>(retry.size())) : 0;
   bool ipopt_error = false;
+  out.constrained_solves = attempts;
   for (int k = 0; k < attempts; ++k) {
     if (auto pose = constrained(path, retry[k], &ipopt_error)) add_distinct(&out.poses, std::move(*pose));
   }

@@ -63,6 +63,7 @@ struct DockingPoseOptions {
 struct PathPoses {
   std::vector<DockingPose> poses;
   NoPoseReason reason = NoPoseReason::kNone;
+  int constrained_solves = 0;  ///< Ipopt runs solve_all() spent on the path (<= constrained_attempts)
 };
 
 /// Solves docking-pose IK for one chain. Thread-safe: const methods may run concurrently.
