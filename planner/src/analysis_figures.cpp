@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "dockplan/planner/analysis_files.hpp"
 
@@ -20,6 +21,24 @@ std::string fmt(const char* format, double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, format, value);
   return buffer;
+}
+
+// Text from files (model and study names) as SVG character data: a name holding <, & or quotes
+// would otherwise end the element or break the document.
+std::string xml_text(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 // Red (0) → yellow → green (1), as the paper's Fig. 4.
@@ -158,8 +177,8 @@ std::string dockability_svg(const Analysis& analysis) {
   const double top = metric_scale(analysis);
   std::ostringstream svg;
   svg << header(std::max(width, 820.0), height);
-  svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Dockability m(P) of " << analysis.model_name
-      << ", study " << analysis.study.name << ": headings across, pitches bottom to top; in each panel u right, v up, &#177;"
+  svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Dockability m(P) of " << xml_text(analysis.model_name)
+      << ", study " << xml_text(analysis.study.name) << ": headings across, pitches bottom to top; in each panel u right, v up, &#177;"
       << fmt("%g", analysis.study.grid.extent_m) << " m</text>\n";
   for (int c = 0; c < columns; ++c) {
     svg << "<text x=\"" << left + c * (panel + gap) + panel / 2 << "\" y=\"" << topm - 8
@@ -192,7 +211,7 @@ std::string direction_svg(const Analysis& analysis, std::size_t index) {
   const double top = metric_scale(analysis);
   std::ostringstream svg;
   svg << header(left + size + 260.0, topm + size + 150.0);
-  svg << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << analysis.model_name << ", heading "
+  svg << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << xml_text(analysis.model_name) << ", heading "
       << fmt("%g", d.direction.heading_deg) << "&#176;, pitch " << fmt("%g", d.direction.pitch_deg)
       << "&#176;: guaranteed region (m &#8805; " << fmt("%g", analysis.study.v_th_mps)
       << " m/s) and optimal approach paths</text>\n";

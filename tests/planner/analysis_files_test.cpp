@@ -100,6 +100,19 @@ TEST(AnalysisFiles, WriteReadWriteGivesTheSameBytesAndFields) {
 
 // The pose search is recorded, so that an on-demand solve of another direction searches the same
 // way; a file from before it was recorded reads as the defaults it was made with.
+TEST(AnalysisFiles, FigureTextFromFilesIsEscaped) {
+  // Model and study names come from the URDF and the study file: markup in them stays text.
+  Analysis a = small_analysis();
+  a.model_name = "arm<b>&\"x\"";
+  a.study.name = "study</text><script>";
+  for (const std::string& svg : {dockability_svg(a), direction_svg(a, 0)}) {
+    EXPECT_EQ(svg.find("arm<b>"), std::string::npos);
+    EXPECT_EQ(svg.find("<script>"), std::string::npos);
+    EXPECT_NE(svg.find("arm&lt;b&gt;&amp;&quot;x&quot;"), std::string::npos);
+  }
+  EXPECT_NE(dockability_svg(a).find("study&lt;/text&gt;&lt;script&gt;"), std::string::npos);
+}
+
 TEST(AnalysisFiles, PoseSearchIsRecorded) {
   Analysis a = small_analysis();
   EXPECT_EQ(a.search, PoseSearch{}) << "analyze() records the search it ran with";
