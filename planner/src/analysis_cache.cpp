@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <openssl/evp.h>
@@ -11,6 +13,7 @@
 
 #include "dockplan/planner/analysis_files.hpp"
 #include "dockplan/solver/kinematics/joint_limits_yaml.hpp"
+#include "atomic_file.hpp"
 
 namespace dockplan::planner {
 namespace {
@@ -81,26 +84,41 @@ std::filesystem::path AnalysisCache::default_root() {
   return ".dockplan-cache";
 }
 
+// The manifest lists one cached file a line as "<sha256> <name>". An entry whose manifest does
+// not parse, names a file outside its folder, or whose bytes no longer match is a miss and is
+// removed, so the caller recomputes and stores it again.
 bool AnalysisCache::restore(const std::string& key, const std::filesystem::path& out_dir) const {
+  if (!internal::is_plain_file_name(key)) return false;
   const auto folder = root_ / key;
   std::ifstream manifest(folder / kManifest);
   if (!manifest) return false;
-  std::vector<std::string> names;
-  for (std::string name; std::getline(manifest, name);) {
-    if (name.empty()) continue;
-    if (!std::filesystem::is_regular_file(folder / name)) return false;
-    names.push_back(name);
+  std::vector<std::pair<std::string, std::string>> entries;  // (sha256, name)
+  bool sound = true;
+  for (std::string line; sound && std::getline(manifest, line);) {
+    if (line.empty()) continue;
+    const std::size_t space = line.find(' ');
+    const std::string hash = space == std::string::npos ? "" : line.substr(0, space);
+    const std::string name = space == std::string::npos ? "" : line.substr(space + 1);
+    sound = hash.size() == 64 && internal::is_plain_file_name(name) && name != kManifest &&
+            std::filesystem::is_regular_file(folder / name) && file_sha256(folder / name) == hash;
+    entries.emplace_back(hash, name);
   }
-  if (names.empty()) return false;
+  if (!sound || entries.empty()) {
+    std::error_code error;
+    std::filesystem::remove_all(folder, error);
+    return false;
+  }
   std::filesystem::create_directories(out_dir);
-  for (const auto& name : names) {
-    std::filesystem::copy_file(folder / name, out_dir / name, std::filesystem::copy_options::overwrite_existing);
-  }
+  for (const auto& [hash, name] : entries) internal::copy_file_atomically(folder / name, out_dir / name);
   return true;
 }
 
 bool AnalysisCache::store(const std::string& key, const std::filesystem::path& out_dir,
                           const std::vector<std::string>& names) const {
+  if (!internal::is_plain_file_name(key)) return false;
+  for (const auto& name : names) {
+    if (!internal::is_plain_file_name(name) || name == kManifest) return false;
+  }
   std::error_code error;
   const auto folder = root_ / key;
   const auto staging = root_ / (key + ".tmp-" + std::to_string(::getpid()));
@@ -108,10 +126,14 @@ bool AnalysisCache::store(const std::string& key, const std::filesystem::path& o
   std::filesystem::create_directories(staging, error);
   if (error) return false;
   std::ofstream manifest(staging / kManifest);
-  for (const auto& name : names) {
-    std::filesystem::copy_file(out_dir / name, staging / name, std::filesystem::copy_options::overwrite_existing, error);
-    if (error) break;
-    manifest << name << "\n";
+  try {
+    for (const auto& name : names) {
+      std::filesystem::copy_file(out_dir / name, staging / name, std::filesystem::copy_options::overwrite_existing, error);
+      if (error) break;
+      manifest << file_sha256(staging / name) << " " << name << "\n";
+    }
+  } catch (const std::exception&) {
+    error = std::make_error_code(std::errc::io_error);
   }
   manifest.close();
   if (!error && manifest) {

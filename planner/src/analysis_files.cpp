@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include "atomic_file.hpp"
 
 namespace dockplan::planner {
 namespace {
@@ -29,9 +30,7 @@ std::string optimal_cells(const std::optional<OptimalPath>& o) {
 }
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  internal::write_file_atomically(path, [&text](std::ostream& out) { out << text; });
 }
 
 }  // namespace
@@ -86,10 +85,8 @@ std::vector<std::string> write_analysis_files(const Analysis& analysis, const st
   if (error) throw std::runtime_error(dir.string() + ": cannot create directory: " + error.message());
   std::vector<std::string> names;
   {
-    const auto path = dir / "analysis.json";
-    std::ofstream out(path, std::ios::binary);
-    write_analysis_json(analysis, out);
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+    internal::write_file_atomically(dir / "analysis.json",
+                                    [&analysis](std::ostream& out) { write_analysis_json(analysis, out); });
     names.push_back("analysis.json");
   }
   write_file(dir / "summary.txt", summary_text(analysis));

@@ -92,6 +92,48 @@ TEST_F(AnalysisCacheTest, StoreThenRestore) {
   EXPECT_FALSE(cache.restore("k2", dir_ / "other"));
 }
 
+TEST_F(AnalysisCacheTest, ManifestNamesOutsideTheFolderAreRefused) {
+  // A crafted entry: its manifest names ../escape.txt, a real file beside the cache folder.
+  const AnalysisCache cache(dir_ / "cache");
+  fs::create_directories(dir_ / "cache" / "k1");
+  std::ofstream(dir_ / "cache" / "escape.txt") << "not a result";
+  std::ofstream(dir_ / "cache" / "k1" / "files.txt") << "../escape.txt\n";
+  const fs::path out = dir_ / "out" / "run";
+  EXPECT_FALSE(cache.restore("k1", out));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "escape.txt"));  // restore wrote outside out
+  EXPECT_FALSE(fs::exists(dir_ / "cache" / "k1"));        // the corrupt entry is gone
+  fs::create_directories(dir_ / "cache" / "k3");
+  std::ofstream(dir_ / "cache" / "k3" / "files.txt") << sha256_hex("not a result") << " ../escape.txt\n";
+  EXPECT_FALSE(cache.restore("k3", out));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "escape.txt"));
+  EXPECT_FALSE(cache.restore("../cache", out));  // keys are names too
+  fs::create_directories(dir_ / "src");
+  std::ofstream(dir_ / "src" / "a.txt") << "a";
+  EXPECT_FALSE(cache.store("k2", dir_ / "src", {"../src/a.txt"}));
+  EXPECT_FALSE(cache.store("k2", dir_ / "src", {"files.txt"}));
+}
+
+TEST_F(AnalysisCacheTest, CorruptedEntryIsAMissAndIsStoredAgain) {
+  const AnalysisCache cache(dir_ / "cache");
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "analysis.json") << "{\"x\":1}";
+  ASSERT_TRUE(cache.store("k1", out, {"analysis.json"}));
+  std::ofstream(dir_ / "cache" / "k1" / "analysis.json") << "{\"x\":2";  // truncated, altered
+  EXPECT_FALSE(cache.restore("k1", dir_ / "again"));
+  EXPECT_FALSE(fs::exists(dir_ / "again" / "analysis.json"));
+  ASSERT_TRUE(cache.store("k1", out, {"analysis.json"}));
+  ASSERT_TRUE(cache.restore("k1", dir_ / "again"));
+  std::ifstream in(dir_ / "again" / "analysis.json");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "{\"x\":1}");
+  // No temporary files are left beside what restore wrote.
+  for (const auto& entry : fs::directory_iterator(dir_ / "again")) {
+    EXPECT_EQ(entry.path().filename(), "analysis.json");
+  }
+}
+
 TEST(AnalysisCacheRoot, FollowsXdgCacheHome) {
   ::setenv("XDG_CACHE_HOME", "/tmp/xdg-test", 1);
   EXPECT_EQ(AnalysisCache::default_root(), fs::path("/tmp/xdg-test/dockplan"));

@@ -41,10 +41,13 @@ class AnalysisCache {
   static std::filesystem::path default_root();
 
   const std::filesystem::path& root() const { return root_; }
-  /// Copies the files cached under key into out_dir; false (and nothing copied) on a miss.
+  /// Copies the files cached under key into out_dir (each through a temporary file renamed into
+  /// place); false (and nothing copied) on a miss. An entry whose manifest names a file outside
+  /// its folder (anything but a plain file name) or whose files no longer match their recorded
+  /// SHA-256 is corrupt: a miss, and removed so that the result is recomputed and stored again.
   bool restore(const std::string& key, const std::filesystem::path& out_dir) const;
-  /// Copies names from out_dir into the cache under key (atomically: a folder renamed into
-  /// place). Failures to write the cache are reported by the return value, never thrown: a
+  /// Copies names (plain file names, else false) from out_dir into the cache under key, with
+  /// their SHA-256 in the manifest (atomically: a folder renamed into place). Failures to write the cache are reported by the return value, never thrown: a
   /// cache is an optimisation.
   bool store(const std::string& key, const std::filesystem::path& out_dir, const std::vector<std::string>& names) const;
 
