@@ -12,6 +12,10 @@ namespace dockplan::planner {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
+// Upper bounds on the study's size keys (each refusal names the key, the value and the bound).
+constexpr double kMaxExtentM = 100.0;
+constexpr double kMaxPaths = 5e7;              // directions x n^2: each one an IK solve
+constexpr double kMaxNeighbourVisits = 1e10;   // paths x (2 d_th / step + 1)^2: the metric's loop
 
 // Reads one study file, keeping the origin (file name) for every message.
 class StudyReader {
@@ -106,6 +110,10 @@ class StudyReader {
     grid.extent_m = number(node["extent_m"], "grid.extent_m");
     grid.step_m = number(node["step_m"], "grid.step_m");
     if (!(grid.extent_m > 0.0)) fail_value("grid.extent_m", grid.extent_m, "must be > 0");
+    if (grid.extent_m > kMaxExtentM) {
+      fail_value("grid.extent_m", grid.extent_m,
+                 "must be at most " + std::to_string(kMaxExtentM) + " m (no docking arm reaches farther)");
+    }
     if (!(grid.step_m > 0.0)) fail_value("grid.step_m", grid.step_m, "must be > 0");
     const double intervals = 2.0 * grid.extent_m / grid.step_m;
     const double whole = std::round(intervals);
@@ -175,6 +183,27 @@ Study parse_study(const std::string& yaml_text, const std::string& origin) {
     reader.fail_value("d_th_m", study.d_th_m,
                       "must be above grid.step_m = " + std::to_string(study.grid.step_m) +
                           " (else no path has a neighbour)");
+  }
+  if (study.d_th_m > study.grid.extent_m) {
+    reader.fail_value("d_th_m", study.d_th_m,
+                      "must be at most grid.extent_m = " + std::to_string(study.grid.extent_m) +
+                          " (a safety distance wider than the grid's half-width judges no path by its grid)");
+  }
+  // The analysis' cost: every path solved, and the metric visits every neighbour within d_th of
+  // every path. Bounded so that a typo (d_th_m: 1e3 at a 1 mm step) is refused, not run for days.
+  const double paths = static_cast<double>(study.directions.size()) * study.grid.n * study.grid.n;
+  if (paths > kMaxPaths) {
+    reader.fail_value("directions", std::to_string(study.directions.size()) + " directions x " +
+                                        std::to_string(study.grid.n) + "^2 paths",
+                      "more than " + std::to_string(static_cast<long>(kMaxPaths)) + " paths in all");
+  }
+  const double reach = 2.0 * std::ceil(study.d_th_m / study.grid.step_m) + 1.0;
+  if (paths * reach * reach > kMaxNeighbourVisits) {
+    reader.fail_value("d_th_m", study.d_th_m,
+                      "with grid.step_m = " + std::to_string(study.grid.step_m) + " and " +
+                          std::to_string(static_cast<long>(paths)) + " paths the metric would visit " +
+                          std::to_string(paths * reach * reach) + " neighbours, more than " +
+                          std::to_string(kMaxNeighbourVisits));
   }
   study.v_th_mps = reader.number(root["v_th_mps"], "v_th_mps");
   if (study.v_th_mps < 0.0) reader.fail_value("v_th_mps", study.v_th_mps, "must be >= 0");

@@ -9,6 +9,7 @@
 namespace dockplan::planner {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const std::string kValid = R"(
@@ -111,6 +112,25 @@ d_th_m: 0.25
 v_th_mps: 0.15
 )"),
               HasSubstr("grid.stride: unknown key"));
+}
+
+TEST(Study, SizeKeysHaveUpperBoundsNamingKeyValueAndBound) {
+  const auto study = [](const std::string& directions, const std::string& grid, const std::string& d_th) {
+    return "directions: " + directions + "\ngrid: " + grid + "\nd_th_m: " + d_th + "\nv_th_mps: 0.1\n";
+  };
+  const std::string one = "{heading_deg: [180], pitch_deg: [0]}";
+  // d_th_m far beyond the grid: the neighbour loop overflowed (1e12 / 0.1 per side).
+  EXPECT_THAT(error_of(study(one, "{extent_m: 1.2, step_m: 0.1}", "1e12")),
+              AllOf(HasSubstr("d_th_m = 1e+12"), HasSubstr("at most grid.extent_m = 1.2")));
+  // 1000 m at a 1 mm step: refused before any path is laid out.
+  EXPECT_THAT(error_of(study(one, "{extent_m: 1000, step_m: 0.001}", "0.25")),
+              AllOf(HasSubstr("grid.extent_m = 1000"), HasSubstr("at most 100")));
+  // Within each key's own range, but too much work together.
+  EXPECT_THAT(error_of(study(one, "{extent_m: 1, step_m: 0.001}", "1")),
+              AllOf(HasSubstr("d_th_m = 1"), HasSubstr("neighbours, more than")));
+  EXPECT_THAT(error_of(study("{heading_deg: {from: -360, to: 360, step: 0.1}, pitch_deg: {from: -89, to: 89, step: 0.1}}",
+                             "{extent_m: 0.2, step_m: 0.1}", "0.15")),
+              AllOf(HasSubstr("directions x 5^2 paths"), HasSubstr("more than 50000000 paths")));
 }
 
 TEST(Study, BadValuesAreNamed) {
