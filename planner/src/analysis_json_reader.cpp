@@ -52,6 +52,13 @@ class Reader {
   }
 
   // A number or null (the writer's NaN/inf), null read as null_value.
+  double finite(const json& value, const std::string& field) const {
+    if (!value.is_number()) fail(field, "is " + type_of(value) + ", expected a finite number");
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) fail(field, "is " + value.dump() + ", expected a finite number");
+    return x;
+  }
+
   double number(const json& value, const std::string& field, double null_value) const {
     if (value.is_null()) return null_value;
     if (!value.is_number()) fail(field, "is " + type_of(value) + ", expected a number or null");
@@ -170,11 +177,10 @@ class Reader {
                         std::to_string(path / static_cast<std::size_t>(n)) + ", " +
                         std::to_string(path % static_cast<std::size_t>(n)) + ")");
       }
-      pose.s_m = number(row[2], field + "[2] (s)", kNaN);
+      // A docking pose is finite: null (NaN or Inf when written) is a corrupt file, not a value.
+      pose.s_m = finite(row[2], field + "[2] (s)");
       pose.q.resize(dof);
-      for (int k = 0; k < dof; ++k) {
-        pose.q[k] = number(row[3 + k], field + "[" + std::to_string(3 + k) + "]", kNaN);
-      }
+      for (int k = 0; k < dof; ++k) pose.q[k] = finite(row[3 + k], field + "[" + std::to_string(3 + k) + "]");
       pose.clearance_m = clearance[p];
       pose.manipulability = manipulability[p];
       out.poses.push_back(std::move(pose));

@@ -141,6 +141,11 @@ TEST(AnalysisFiles, MalformedFilesNameTheField) {
     EXPECT_NE(error.find(part), std::string::npos) << "error: '" << error << "', expected '" << part << "'";
     EXPECT_EQ(error.rfind("test.json: ", 0), 0u) << error;
   };
+  // A null joint value was read as NaN: a pose nothing downstream expects.
+  expect_error(error_after([](nlohmann::json& j) { j["directions"][0]["poses"][0][4] = nullptr; }),
+               "directions[0].poses[0][4]: is null, expected a finite number");
+  expect_error(error_after([](nlohmann::json& j) { j["directions"][0]["poses"][0][2] = nullptr; }),
+               "directions[0].poses[0][2] (s): is null, expected a finite number");
   expect_error(error_after([](nlohmann::json& j) { j["format"] = "dockplan.analysis/0"; }),
                "format: 'dockplan.analysis/0' is not dockplan.analysis/1");
   expect_error(error_after([](nlohmann::json& j) { j["directions"][1].erase("metric_mps"); }),
