@@ -122,12 +122,7 @@ int serve(const ServeArgs& args) {
   const auto chain = solver::KinematicChain::FromUrdfFile(args.model, {});
   const planner::Analysis analysis =
       args.analysis.empty() ? compute_analysis(args, chain) : planner::read_analysis_file(args.analysis);
-  const std::string model_sha = planner::file_sha256(args.model);
-  if (!analysis.model_sha256.empty() && analysis.model_sha256 != model_sha) {
-    throw std::runtime_error("the analysis is for model " + analysis.model_name + " sha256 " +
-                             analysis.model_sha256 + ", but --model " + args.model + " has sha256 " +
-                             model_sha);
-  }
+  planner::check_analysis_model(analysis, planner::find_model_files(args.model));
   planner::PlanLookupOptions lookup_options;
   lookup_options.max_direction_error_rad = args.max_direction_error_deg * std::numbers::pi / 180.0;
   planner::OnDemandOptions on_demand_options;

@@ -72,6 +72,25 @@ std::string analysis_cache_key(const ModelFiles& model, const Study& study, cons
   return sha256_hex(inputs.dump());
 }
 
+void check_analysis_model(const Analysis& analysis, const ModelFiles& model) {
+  if (analysis.model_sha256.empty()) {
+    throw std::runtime_error("the analysis has an empty model.sha256: it cannot be checked against --model " +
+                             model.urdf.string());
+  }
+  const std::string urdf = file_sha256(model.urdf);
+  if (analysis.model_sha256 != urdf) {
+    throw std::runtime_error("the analysis is for model " + analysis.model_name + " (model.sha256 " +
+                             analysis.model_sha256 + "), but " + model.urdf.string() + " has sha256 " + urdf);
+  }
+  const std::string limits = model.joint_limits.empty() ? "" : file_sha256(model.joint_limits);
+  if (analysis.limits_sha256 != limits) {
+    throw std::runtime_error(
+        "the analysis was computed with joint limits of model.limits_sha256 '" + analysis.limits_sha256 + "', but " +
+        (model.joint_limits.empty() ? model.urdf.string() + " has no joint_limits.yaml"
+                                    : model.joint_limits.string() + " has sha256 " + limits));
+  }
+}
+
 AnalysisCache::AnalysisCache(std::filesystem::path root) : root_(std::move(root)) {}
 
 std::filesystem::path AnalysisCache::default_root() {

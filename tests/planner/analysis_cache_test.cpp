@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -132,6 +134,34 @@ TEST_F(AnalysisCacheTest, CorruptedEntryIsAMissAndIsStoredAgain) {
   for (const auto& entry : fs::directory_iterator(dir_ / "again")) {
     EXPECT_EQ(entry.path().filename(), "analysis.json");
   }
+}
+
+TEST_F(AnalysisCacheTest, AnalysisMustBeForTheModelAndItsLimits) {
+  const ModelFiles files = find_model_files(dir_ / "reference_5dof.urdf");
+  Analysis analysis;
+  analysis.model_name = "reference_5dof";
+  analysis.model_sha256 = file_sha256(files.urdf);
+  analysis.limits_sha256 = file_sha256(files.joint_limits);
+  EXPECT_NO_THROW(check_analysis_model(analysis, files));
+  const auto error = [&](const Analysis& a) {
+    try {
+      check_analysis_model(a, files);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  Analysis empty = analysis;
+  empty.model_sha256.clear();  // was accepted unchecked
+  EXPECT_NE(error(empty).find("empty model.sha256"), std::string::npos) << error(empty);
+  Analysis other_limits = analysis;
+  other_limits.limits_sha256 = std::string(64, 'c');  // only the URDF hash was compared
+  EXPECT_NE(error(other_limits).find("model.limits_sha256 'cccc"), std::string::npos) << error(other_limits);
+  append("reference_5dof.joint_limits.yaml", "\n# edited\n");
+  EXPECT_NE(error(analysis).find("limits_sha256"), std::string::npos);
+  Analysis other_model = analysis;
+  other_model.model_sha256 = std::string(64, 'b');
+  EXPECT_NE(error(other_model).find("model.sha256 bbbb"), std::string::npos) << error(other_model);
 }
 
 TEST(AnalysisCacheRoot, FollowsXdgCacheHome) {

@@ -140,6 +140,9 @@ class ServeProcessTest : public ::testing::Test {
   void SetUp() override {
     ports_before = shm_port_names();
     analysis.model_sha256 = planner::file_sha256(testing::reference_urdf());
+    // serve checks both hashes against --model's files.
+    analysis.limits_sha256 =
+        planner::file_sha256(planner::find_model_files(testing::reference_urdf()).joint_limits);
     dir = std::filesystem::temp_directory_path() /
           ("dockplan-serve-test-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);

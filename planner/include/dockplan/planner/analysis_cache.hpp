@@ -32,6 +32,12 @@ std::string file_sha256(const std::filesystem::path& path);
 /// sweeps) and the algorithm's version. Thread count and progress do not enter.
 std::string analysis_cache_key(const ModelFiles& model, const Study& study, const AnalysisOptions& options);
 
+/// Checks that analysis (read from analysis.json) was computed for these model files: its URDF
+/// hash must be present and equal the URDF's, and its limits hash must equal the limits file's
+/// (empty exactly when the model has no joint_limits.yaml). Throws std::runtime_error naming the
+/// field and both hashes: a service must not answer from another model's analysis.
+void check_analysis_model(const Analysis& analysis, const ModelFiles& model);
+
 /// Cached result files, one folder per key under root.
 class AnalysisCache {
  public:
