@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +92,76 @@ TEST_F(AnalysisCacheTest, StoreThenRestore) {
   in >> text;
   EXPECT_EQ(text, "table");
   EXPECT_FALSE(cache.restore("k2", dir_ / "other"));
+}
+
+TEST_F(AnalysisCacheTest, ManifestNamesOutsideTheFolderAreRefused) {
+  // A crafted entry: its manifest names ../escape.txt, a real file beside the cache folder.
+  const AnalysisCache cache(dir_ / "cache");
+  fs::create_directories(dir_ / "cache" / "k1");
+  std::ofstream(dir_ / "cache" / "escape.txt") << "not a result";
+  std::ofstream(dir_ / "cache" / "k1" / "files.txt") << "../escape.txt\n";
+  const fs::path out = dir_ / "out" / "run";
+  EXPECT_FALSE(cache.restore("k1", out));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "escape.txt"));  // restore wrote outside out
+  EXPECT_FALSE(fs::exists(dir_ / "cache" / "k1"));        // the corrupt entry is gone
+  fs::create_directories(dir_ / "cache" / "k3");
+  std::ofstream(dir_ / "cache" / "k3" / "files.txt") << sha256_hex("not a result") << " ../escape.txt\n";
+  EXPECT_FALSE(cache.restore("k3", out));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "escape.txt"));
+  EXPECT_FALSE(cache.restore("../cache", out));  // keys are names too
+  fs::create_directories(dir_ / "src");
+  std::ofstream(dir_ / "src" / "a.txt") << "a";
+  EXPECT_FALSE(cache.store("k2", dir_ / "src", {"../src/a.txt"}));
+  EXPECT_FALSE(cache.store("k2", dir_ / "src", {"files.txt"}));
+}
+
+TEST_F(AnalysisCacheTest, CorruptedEntryIsAMissAndIsStoredAgain) {
+  const AnalysisCache cache(dir_ / "cache");
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "analysis.json") << "{\"x\":1}";
+  ASSERT_TRUE(cache.store("k1", out, {"analysis.json"}));
+  std::ofstream(dir_ / "cache" / "k1" / "analysis.json") << "{\"x\":2";  // truncated, altered
+  EXPECT_FALSE(cache.restore("k1", dir_ / "again"));
+  EXPECT_FALSE(fs::exists(dir_ / "again" / "analysis.json"));
+  ASSERT_TRUE(cache.store("k1", out, {"analysis.json"}));
+  ASSERT_TRUE(cache.restore("k1", dir_ / "again"));
+  std::ifstream in(dir_ / "again" / "analysis.json");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "{\"x\":1}");
+  // No temporary files are left beside what restore wrote.
+  for (const auto& entry : fs::directory_iterator(dir_ / "again")) {
+    EXPECT_EQ(entry.path().filename(), "analysis.json");
+  }
+}
+
+TEST_F(AnalysisCacheTest, AnalysisMustBeForTheModelAndItsLimits) {
+  const ModelFiles files = find_model_files(dir_ / "reference_5dof.urdf");
+  Analysis analysis;
+  analysis.model_name = "reference_5dof";
+  analysis.model_sha256 = file_sha256(files.urdf);
+  analysis.limits_sha256 = file_sha256(files.joint_limits);
+  EXPECT_NO_THROW(check_analysis_model(analysis, files));
+  const auto error = [&](const Analysis& a) {
+    try {
+      check_analysis_model(a, files);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  Analysis empty = analysis;
+  empty.model_sha256.clear();  // was accepted unchecked
+  EXPECT_NE(error(empty).find("empty model.sha256"), std::string::npos) << error(empty);
+  Analysis other_limits = analysis;
+  other_limits.limits_sha256 = std::string(64, 'c');  // only the URDF hash was compared
+  EXPECT_NE(error(other_limits).find("model.limits_sha256 'cccc"), std::string::npos) << error(other_limits);
+  append("reference_5dof.joint_limits.yaml", "\n# edited\n");
+  EXPECT_NE(error(analysis).find("limits_sha256"), std::string::npos);
+  Analysis other_model = analysis;
+  other_model.model_sha256 = std::string(64, 'b');
+  EXPECT_NE(error(other_model).find("model.sha256 bbbb"), std::string::npos) << error(other_model);
 }
 
 TEST(AnalysisCacheRoot, FollowsXdgCacheHome) {
