@@ -60,6 +60,8 @@ struct LoopRecord {
   double max_tracking_error_before_fallback_m = 0.0;
   double last_state_stamp_s = -kInf;
   Phase phase_before_fallback = Phase::kIdle;
+  int limit_violations = 0;  // setpoints beyond a position, velocity or acceleration limit
+  double jumped_s = kInf;
 };
 
 // How the vehicle drifts: from the moment SERVOING starts, or once it is within a distance of the
@@ -78,12 +80,16 @@ struct Scenario {
   double start_at_s = 0.0;  // when the operator sends START
   bool arm_stalls_in_servoing = false;  // the joint states stop following the setpoints
   double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
+  double jump_m = 0.0;  // the vehicle's path jumps sideways (along h) by this ...
+  double jump_after_servo_s = kInf;  // ... this long into SERVOING
 };
 
 LoopRecord run_loop(DockingController& controller, Scenario scenario) {
   LoopRecord record;
   SimulatedVehicle& vehicle = scenario.vehicle;
   const double s_grasp = servo_nominal().s_m;
+  const solver::MotionLimits limits = solver::MotionLimits::FromChain(servo_chain());
+  solver::JointVector qd_prev = solver::JointVector::Zero(5);
   JointStateSample joints;
   joints.q = home_q();
   joints.qd = solver::JointVector::Zero(5);
@@ -102,6 +108,10 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
   for (int k = 0; k * dt <= scenario.duration_s; ++k) {
     const double now = k * dt;
     const bool silent = now >= record.servo_start_s + scenario.silent_after_servo_s;
+    if (record.jumped_s == kInf && now >= record.servo_start_s + scenario.jump_after_servo_s) {
+      vehicle.u0_m += scenario.jump_m;
+      record.jumped_s = now;
+    }
     if (!drifting && now >= record.servo_start_s &&
         s_grasp - (vehicle.s0_m + vehicle.approach_speed_mps * now) <= scenario.drift_within_m) {
       drifting = true;
@@ -151,6 +161,17 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
     const TickResult result = controller.tick(now, &setpoint);
     EXPECT_EQ(result.wrote_setpoint, started);
     if (!started) continue;
+    // Simulated time runs faster than Ipopt: wait for a re-plan as for the preparation.
+    while (controller.replan_solving()) std::this_thread::yield();
+    for (int i = 0; i < 5; ++i) {
+      const bool ok = setpoint.q[i] >= limits.lower[i] && setpoint.q[i] <= limits.upper[i] &&
+                      std::abs(setpoint.qd[i]) <= limits.velocity[i] * (1 + 1e-12) &&
+                      std::abs(setpoint.qdd[i]) <= limits.acceleration[i] * (1 + 1e-12) &&
+                      std::abs(setpoint.qd[i] - qd_prev[i]) <=
+                          limits.acceleration[i] * dt * (1 + 1e-9);
+      record.limit_violations += ok ? 0 : 1;
+    }
+    qd_prev = setpoint.qd;
     if (!(scenario.arm_stalls_in_servoing && now >= record.servo_start_s)) {
       joints.q = setpoint.q;
       joints.qd = setpoint.qd;
@@ -182,6 +203,7 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
             << " s (" << record.fallback_reason << "), docked at " << record.docked_s
             << " s; largest tracking error before fallback "
             << record.max_tracking_error_before_fallback_m << " m\n";
+  EXPECT_EQ(record.limit_violations, 0);
   return record;
 }
 
@@ -208,6 +230,63 @@ TEST(DockingLoop, DocksAVehicleDriftingAtHalfTheMetric) {
   const StatusSnapshot status = controller.status();
   EXPECT_EQ(status.rejected_samples, 0u);
   EXPECT_GE(status.changes, 4u);  // PREPARATION, SERVOING, DOCKING, DOCKED
+}
+
+// The vehicle's navigation jumps 0.2 m sideways 0.5 s into SERVOING (a real jump: every fix after
+// it is beyond the gate, the filter restarts after three): the controller re-plans a time-optimal
+// interception with Ipopt on its worker, picks the plan up and tracks it, and docks.
+TEST(DockingLoop, ReplansAnInterceptionWhenTheVehicleJumpsAndDocks) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.jump_m = -0.2;  // against the drift: the vehicle stays in Q
+  s.jump_after_servo_s = 0.5;
+  const LoopRecord r = run_loop(controller, s);
+  const StatusSnapshot status = controller.status();
+  std::cout << "re-plans requested " << status.replans_requested << ", picked up "
+            << status.replans << ", dropped " << status.replans_dropped << " ("
+            << status.last_replan_drop << "); cause: " << status.last_replan_cause << "\n";
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+  EXPECT_LT(r.jumped_s, r.docked_s);
+  EXPECT_GE(status.replans_requested, 1u);
+  EXPECT_GE(status.replans, 1u);
+  EXPECT_EQ(status.last_replan_cause, "the filter restarted");
+}
+
+// A plan picked up later than replan_max_age_s is dropped as stale, counted with its reason; the
+// online step docks meanwhile.
+TEST(DockingLoop, DropsAStaleReplanWithItsReason) {
+  ControllerOptions options;
+  options.replan_max_age_s = 0.001;  // less than a tick: every plan arrives stale
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.jump_m = -0.2;
+  s.jump_after_servo_s = 0.5;
+  const LoopRecord r = run_loop(controller, s);
+  const StatusSnapshot status = controller.status();
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << r.fallback_reason;
+  EXPECT_GE(status.replans_requested, 1u);
+  EXPECT_EQ(status.replans, 0u);
+  EXPECT_EQ(status.replans_dropped, status.replans_requested);
+  EXPECT_NE(status.last_replan_drop.find("stale: picked up 0.010 s after its request"),
+            std::string::npos)
+      << status.last_replan_drop;
+}
+
+// The same jump with re-planning off: nothing is requested (the counters count what happens).
+TEST(DockingLoop, NoReplanWhenDisabled) {
+  ControllerOptions options;
+  options.replan = false;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.jump_m = -0.2;  // against the drift: the vehicle stays in Q
+  s.jump_after_servo_s = 0.5;
+  run_loop(controller, s);
+  EXPECT_EQ(controller.status().replans_requested, 0u);
+  EXPECT_EQ(controller.status().replans, 0u);
 }
 
 TEST(DockingLoop, DocksAtOneKilohertz) {

@@ -96,6 +96,27 @@ struct DockingController::RunSetup {
   double s_nominal_m = 0.0;
 };
 
+struct DockingController::ReplanRequest {
+  std::uint64_t id = 0;
+  std::uint64_t epoch = 0;  // phase_entries_ when requested
+  double t0_s = 0.0;        // the tick's now: the plan's t = 0
+  solver::JointVector q0, v0;
+  solver::VehicleMotion vehicle;
+  double horizon_s = 0.0;
+};
+
+struct DockingController::Replan {
+  std::uint64_t id = 0;
+  std::uint64_t epoch = 0;
+  double t0_s = 0.0;
+  bool ok = false;
+  std::string message;
+  solver::JointTrajectory trajectory;
+  double T_s = 0.0;
+  Eigen::Vector3d p_dock_m = Eigen::Vector3d::Zero();
+  double solve_ms = 0.0;
+};
+
 struct DockingController::PendingSample {
   VehicleStateSample sample;
   double receive_time_s = 0.0;
@@ -145,6 +166,15 @@ DockingController::DockingController(const solver::KinematicChain& chain, const 
   shared_commanded_q_ = solver::JointVector::Zero(n);
   reason_ = "not started";
   preparation_ = std::make_unique<Preparation>();
+  replan_request_ = std::make_unique<ReplanRequest>();
+  replan_request_->q0 = replan_request_->v0 = solver::JointVector::Zero(n);
+  replan_ = std::make_unique<Replan>();
+  // Last: the worker reads the members above.
+  if (options_.replan) replan_thread_ = std::thread(&DockingController::replan_worker, this);
+}
+
+bool DockingController::replan_solving() const {
+  return replan_busy_.load(std::memory_order_acquire);
 }
 
 bool DockingController::preparation_solving() const {
@@ -152,6 +182,12 @@ bool DockingController::preparation_solving() const {
 }
 
 DockingController::~DockingController() {
+  {
+    const std::lock_guard lock(replan_request_mutex_);
+    replan_stop_ = true;
+  }
+  replan_cv_.notify_one();
+  if (replan_thread_.joinable()) replan_thread_.join();
   const std::lock_guard worker_lock(worker_mutex_);
   if (worker_.joinable()) worker_.join();
 }
@@ -328,6 +364,56 @@ void DockingController::run_preparation(std::uint64_t run, solver::JointVector q
   worker_busy_.store(false, std::memory_order_release);
 }
 
+// The re-plan worker: waits for a request, solves the interception from the commanded state the
+// tick handed over, publishes the result. Its InterceptionPlanner lives on this thread only.
+void DockingController::replan_worker() {
+  std::optional<solver::InterceptionPlanner> planner;
+  ReplanRequest request;
+  for (;;) {
+    {
+      std::unique_lock lock(replan_request_mutex_);
+      replan_cv_.wait(lock, [&] { return replan_stop_ || replan_request_pending_; });
+      if (replan_stop_) return;
+      request = *replan_request_;
+      replan_request_pending_ = false;
+    }
+    auto result = std::make_unique<Replan>();
+    Replan& out = *result;
+    out.id = request.id;
+    out.epoch = request.epoch;
+    out.t0_s = request.t0_s;
+    try {
+      if (!planner) planner.emplace(chain_, options_.interception);
+      solver::InterceptionInput in;
+      in.q0 = request.q0;
+      in.v0 = request.v0;
+      in.vehicle = request.vehicle;
+      in.horizon_s = request.horizon_s;
+      solver::InterceptionOutput plan;
+      if (planner->plan(in, &plan) == solver::MotionResult::kOk) {
+        out.trajectory = std::move(plan.trajectory);
+        out.T_s = plan.T_s;
+        out.p_dock_m = plan.p_dock_m;
+        out.ok = true;
+      } else {
+        out.message = plan.message;
+      }
+      out.solve_ms = plan.solve_ms;
+    } catch (const std::exception& e) {
+      out.message = e.what();
+    }
+    std::unique_ptr<Replan> retired;
+    {
+      const std::lock_guard lock(replan_result_mutex_);
+      retired = std::move(replan_retired_);
+      replan_retired_ = std::move(replan_published_);
+      replan_published_ = std::move(result);
+    }
+    retired.reset();
+    replan_busy_.store(false, std::memory_order_release);
+  }
+}
+
 // ---- the tick ---------------------------------------------------------------------------------
 
 TickResult DockingController::tick(double now_s, Setpoint* out) {
@@ -383,6 +469,8 @@ void DockingController::drain_inputs() {
 
 void DockingController::enter_phase(Phase phase, double now_s) {
   phase_t0_ = now_s;
+  ++phase_entries_;  // a re-plan in flight now arrives stale
+  replan_active_ = false;
   switch (phase) {
     case Phase::kPreparation:
       preparation_picked_ = false;
@@ -394,6 +482,8 @@ void DockingController::enter_phase(Phase phase, double now_s) {
       target_s_ = run_->s_nominal_m;
       ik_failures_ = 0;
       capture_held_s_ = 0.0;
+      grace_t0_ = now_s;
+      seen_restarts_ = estimator_.restarts();
       break;
     case Phase::kFallback:
       fallback_stage_ = FallbackStage::kHolding;
@@ -473,7 +563,8 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
                estimator_.initialised() ? state_age : INFINITY, options_.state_timeout_s);
     return PhaseEvent::kVehicleStateStale;
   }
-  const VehicleEstimate estimate = estimator_.predict(now_s);
+  estimate_ = estimator_.predict(now_s);
+  const VehicleEstimate& estimate = estimate_;
   const DirectionAnalysis& direction =
       analysis_.directions[static_cast<std::size_t>(run.direction_index)];
   prediction_ = predict_path(estimate, *run.direction, p_DR_, target_s_, estimate.latency_s,
@@ -502,6 +593,7 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
 // commanded joints (the branch nearest the arm). Keeps the last target through a few failures.
 std::optional<PhaseEvent> DockingController::update_target(const solver::ApproachPath& path,
                                                            double dt) {
+  target_jumped_ = false;
   std::optional<solver::DockingPose> pose = poses_.solve_fast(path, target_q_);
   if (!pose) pose = poses_.solve_fast(path, cmd_q_);
   if (!pose) {
@@ -520,6 +612,7 @@ std::optional<PhaseEvent> DockingController::update_target(const solver::Approac
     target_qd_ = (1.0 - a) * target_qd_ + a * rate;
   } else {
     target_qd_.setZero();
+    target_jumped_ = true;
   }
   target_q_ = pose->q;
   target_s_ = pose->s_m;
@@ -535,8 +628,16 @@ std::optional<PhaseEvent> DockingController::judge_tracking(Phase phase,
   const Eigen::Vector3d tcp = chain_.tip_pose(q_arm.data()).p_RT;
   tracking_error_m_ = (tcp - path.point(target_s_)).norm();
   const bool bound_applies =
-      phase == Phase::kDocking || now_s - phase_t0_ >= options_.tracking_error_grace_s;
-  if (bound_applies && tracking_error_m_ > tracking_bound_m_) {
+      phase == Phase::kDocking || now_s - grace_t0_ >= options_.tracking_error_grace_s;
+  if (replan_active_) {
+    // A plan arrives at the grasp point only when the vehicle does: until it ends the arm is
+    // judged against the plan (a stalled arm leaves it), not against the grasp point.
+    const double plan_error = (tcp - chain_.tip_pose(replan_q_.data()).p_RT).norm();
+    if (bound_applies && plan_error > tracking_bound_m_) {
+      set_detail("%.3f m from the re-plan's TCP > bound %.3f m", plan_error, tracking_bound_m_);
+      return PhaseEvent::kTrackingErrorExceeded;
+    }
+  } else if (bound_applies && tracking_error_m_ > tracking_bound_m_) {
     set_detail("%.3f m > bound %.3f m", tracking_error_m_, tracking_bound_m_);
     return PhaseEvent::kTrackingErrorExceeded;
   }
@@ -563,12 +664,125 @@ std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double n
   }
   const solver::ApproachPath path(*run_->direction, prediction_.predicted_u_m,
                                   prediction_.predicted_v_m, p_DR_);
+  // A restart of the filter is a real jump of the vehicle (consecutive fixes beyond the gate).
+  const bool restarted = estimator_.restarts() != seen_restarts_;
+  seen_restarts_ = estimator_.restarts();
   if (const auto event = update_target(path, dt)) {
     hold(dt);
     return event;
   }
-  step_toward(target_q_, target_qd_, dt);
+  if (phase == Phase::kServoing) {
+    if (restarted) {
+      // The arm cannot be on the new path at once, as on entering SERVOING: the tracking-error
+      // bound waits its grace again (a stalled arm is still caught once it has passed).
+      grace_t0_ = now_s;
+      maybe_request_replan(now_s, "the filter restarted");
+    } else if (target_jumped_ && time_to_reach() > prediction_.time_to_capture_s) {
+      maybe_request_replan(now_s, "the IK target jumped beyond the online step's reach");
+    }
+  }
+  pick_up_replan(now_s);
+  if (!track_replan(now_s, dt)) step_toward(target_q_, target_qd_, dt);
   return judge_tracking(phase, path, now_s, dt);
+}
+
+// The slowest joint's least time from the commanded state to rest on the IK target, s.
+double DockingController::time_to_reach() const {
+  double t = 0.0;
+  for (int i = 0; i < chain_.dof(); ++i) {
+    t = std::max(t, solver::minimum_joint_time(cmd_q_[i], cmd_qd_[i], target_q_[i],
+                                               limits_.velocity[i], limits_.acceleration[i]));
+  }
+  return t;
+}
+
+void DockingController::maybe_request_replan(double now_s, const char* why) {
+  if (!options_.replan || replan_busy_.load(std::memory_order_acquire)) return;
+  if (now_s - replan_requested_at_ < options_.replan_interval_s) return;
+  // The interception parametrises the vehicle's path by its velocity: a still vehicle has none.
+  if (!(estimate_.v_mps.norm() > 1e-3)) return;
+  {
+    const std::lock_guard lock(replan_request_mutex_);
+    ReplanRequest& r = *replan_request_;
+    r.id = ++replan_next_id_;
+    r.epoch = phase_entries_;
+    r.t0_s = now_s;
+    r.q0 = cmd_q_;
+    r.v0 = cmd_qd_;
+    r.vehicle.p0_m = estimate_.p_m;  // the body origin is the grasp point
+    r.vehicle.v_mps = estimate_.v_mps;
+    r.vehicle.R_DG = run_->direction->R_DG(analysis_.study.vehicle_roll_rad);
+    r.horizon_s = options_.max_capture_time_s;
+    replan_request_pending_ = true;
+  }
+  replan_busy_.store(true, std::memory_order_release);
+  replan_cv_.notify_one();
+  replan_awaited_ = replan_next_id_;
+  replan_requested_at_ = now_s;
+  replan_cause_ = why;
+  ++replans_requested_;
+}
+
+template <typename... Args>
+void DockingController::drop_replan(const char* pattern, Args... args) {
+  std::snprintf(replan_drop_.data(), replan_drop_.size(), pattern, args...);
+  replan_active_ = false;
+  ++replans_dropped_;
+}
+
+// Takes the awaited plan when the worker has published it; drops it when it failed, belongs to
+// an earlier phase, or comes too late to follow.
+void DockingController::pick_up_replan(double now_s) {
+  if (replan_awaited_ == 0) return;
+  {
+    const std::lock_guard lock(replan_result_mutex_);
+    if (!replan_published_ || replan_published_->id != replan_awaited_) return;
+    std::swap(replan_, replan_published_);
+  }
+  replan_awaited_ = 0;
+  const Replan& p = *replan_;
+  const double age = now_s - p.t0_s;
+  if (!p.ok) {
+    drop_replan("failed: %s", p.message.c_str());
+  } else if (p.epoch != phase_entries_) {
+    drop_replan("stale: requested in an earlier phase (picked up %.3f s later)", age);
+  } else if (age > options_.replan_max_age_s) {
+    drop_replan("stale: picked up %.3f s after its request (replan_max_age_s = %.3f)", age,
+                options_.replan_max_age_s);
+  } else if (age >= p.trajectory.duration()) {
+    drop_replan("stale: its %.3f s trajectory ended before the pick-up %.3f s later",
+                p.trajectory.duration(), age);
+  } else {
+    replan_active_ = true;
+    ++replans_;
+  }
+}
+
+// One step along the active plan (the online step toward its state now, as in PREPARATION);
+// false when there is none, it has ended, or it no longer agrees with the prediction.
+bool DockingController::track_replan(double now_s, double dt) {
+  if (!replan_active_) return false;
+  const Replan& p = *replan_;
+  // Where the prediction puts the vehicle when the plan intercepts it, against the plan's point.
+  const Eigen::Vector3d predicted = estimate_.p_m + estimate_.v_mps * (p.t0_s + p.T_s - now_s);
+  const Eigen::Vector3d off = predicted - p.p_dock_m;
+  const solver::ApproachDirection& d = *run_->direction;
+  const double lateral = std::hypot(d.h().dot(off), d.w().dot(off));
+  if (lateral > options_.replan_agreement_m) {
+    drop_replan("disagrees: the prediction is %.3f m from its interception point "
+                "(replan_agreement_m = %.3f)", lateral, options_.replan_agreement_m);
+    return false;
+  }
+  const double t = now_s - p.t0_s;
+  if (t >= p.trajectory.duration()) {
+    replan_active_ = false;  // done: the arm is at the docking pose; servo on from there
+    return false;
+  }
+  solver::JointVector qd(chain_.dof());
+  replan_q_.resize(chain_.dof());
+  p.trajectory.sample(t, replan_q_.data(), qd.data(), nullptr);
+  step_toward(replan_q_, qd, dt);
+  return true;
 }
 
 void DockingController::tick_fallback(double dt, bool joints_stale) {
@@ -687,6 +901,11 @@ void DockingController::publish_status() {
   s.time_to_capture_s = prediction_.time_to_capture_s;
   s.distance_to_grasp_m = prediction_.distance_to_grasp_m;
   s.gated_samples = estimator_.gated();
+  s.replans_requested = replans_requested_;
+  s.replans = replans_;
+  s.replans_dropped = replans_dropped_;
+  status_replan_drop_ = replan_drop_;
+  status_replan_cause_ = replan_cause_;
   if (run_ && run_->direction_index >= 0) {
     const StudyDirection& d = analysis_.directions[static_cast<std::size_t>(run_->direction_index)].direction;
     s.heading_rad = d.heading_deg * std::numbers::pi / 180.0;
@@ -700,6 +919,8 @@ StatusSnapshot DockingController::status() const {
   {
     const std::lock_guard lock(status_mutex_);
     s = status_numbers_;
+    s.last_replan_drop = status_replan_drop_.data();
+    s.last_replan_cause = status_replan_cause_;
   }
   {
     const std::lock_guard lock(command_mutex_);

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -25,6 +26,7 @@
 #include "dockplan/solver/ik/docking_pose.hpp"
 #include "dockplan/solver/kinematics/approach_geometry.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/motion/interception.hpp"
 #include "dockplan/solver/motion/joint_trajectory.hpp"
 #include "dockplan/solver/motion/online_step.hpp"
 #include "dockplan/solver/motion/preparation_motion.hpp"
@@ -75,6 +77,25 @@ struct ControllerOptions {
   EstimatorOptions estimator;
   /// The preparation motion (used when a clearance model is given).
   solver::PreparationOptions preparation;
+  /// Re-plan with Ipopt when the predicted docking pose jumps [true]: the filter restarted after
+  /// a real jump of the vehicle, or the new IK target jumped farther than the online step can
+  /// follow within the time to capture. The time-optimal interception (solver::
+  /// InterceptionPlanner) is solved on the controller's re-plan worker from the commanded state;
+  /// the tick keeps servoing meanwhile and tracks the finished plan while it agrees with the
+  /// prediction. false: the online step alone follows every jump.
+  bool replan = true;
+  /// A plan is tracked only while the point where it intercepts the vehicle (p(T)) lies within
+  /// this distance, in the projection plane, of where the current prediction puts the vehicle at
+  /// that time, m [0.05]; beyond it the plan is dropped and the online step servos on.
+  double replan_agreement_m = 0.05;
+  /// A finished plan picked up later than this after its request is stale and dropped, s [0.5]:
+  /// the arm has servoed on meanwhile and the plan starts from a state long gone.
+  double replan_max_age_s = 0.5;
+  /// Least time between two re-plan requests, s [0.5]: a vehicle jumping back and forth must not
+  /// keep the worker busy with plans that are dropped before they arrive.
+  double replan_interval_s = 0.5;
+  /// The interception solve of a re-plan. Its horizon is max_capture_time_s.
+  solver::InterceptionOptions interception;
 };
 
 /// The arm's measured joint state, chain order. qd may be empty (not measured).
@@ -117,6 +138,18 @@ struct StatusSnapshot {
   std::string last_rejection;          ///< the latest intake message ("" when none)
   std::uint64_t changes = 0;           ///< increments at every phase change
   std::uint64_t ticks = 0;
+  /// Re-plans (ControllerOptions::replan) handed to the worker since construction.
+  std::uint64_t replans_requested = 0;
+  /// Re-plans the tick picked up and started tracking.
+  std::uint64_t replans = 0;
+  /// Re-plans dropped: failed, stale on arrival, or no longer agreeing with the prediction.
+  std::uint64_t replans_dropped = 0;
+  /// Why the latest re-plan was dropped ("" when none), e.g. "stale: picked up 0.62 s after its
+  /// request (replan_max_age_s = 0.5)".
+  std::string last_replan_drop;
+  /// What started the latest re-plan ("" when none): "the filter restarted", or "the IK target
+  /// jumped beyond the online step's reach".
+  std::string last_replan_cause;
 };
 
 /// What one tick did.
@@ -173,6 +206,9 @@ class DockingController {
   /// The preparation solve started by the last START is still running (thread-safe). A simulator
   /// in simulated time waits for it to keep its runs deterministic; a service does not.
   bool preparation_solving() const;
+  /// A re-plan is being solved on the re-plan worker (thread-safe); a simulator in simulated time
+  /// may wait for it, as for preparation_solving().
+  bool replan_solving() const;
   const std::vector<std::string>& joint_names() const { return joint_names_; }
   /// The analysis the controller runs on (acceleration-aware, see the class comment).
   const Analysis& analysis() const { return analysis_; }
@@ -183,6 +219,8 @@ class DockingController {
   struct RunSetup;        // what START hands to the tick
   struct PendingSample;   // an accepted vehicle state waiting for the tick
   struct Preparation;     // the worker's result
+  struct ReplanRequest;   // what the tick asks the re-plan worker for
+  struct Replan;          // the re-plan worker's result
   enum class FallbackStage { kHolding, kRetreating };
 
   CommandOutcome command(PhaseEvent event, double now_s);
@@ -206,6 +244,13 @@ class DockingController {
   template <typename... Args>
   void set_detail(const char* pattern, Args... args);
   void publish_status();
+  void replan_worker();
+  void maybe_request_replan(double now_s, const char* why);
+  void pick_up_replan(double now_s);
+  bool track_replan(double now_s, double dt);
+  template <typename... Args>
+  void drop_replan(const char* pattern, Args... args);
+  double time_to_reach() const;
 
   const solver::KinematicChain& chain_;
   const solver::ClearanceModel* clearance_;
@@ -254,6 +299,23 @@ class DockingController {
   std::unique_ptr<Preparation> published_;
   std::unique_ptr<Preparation> retired_;
 
+  // The re-plan worker: one thread for the controller's life, owning its InterceptionPlanner
+  // (Ipopt objects are per thread; the solver serialises the solves themselves on the project's
+  // Ipopt mutex). The tick writes *replan_request_ under replan_request_mutex_ (a copy of fixed-
+  // size vectors) and notifies; the worker copies it out and solves without the lock. Results go
+  // back as the preparation's do: replan_published_ is swapped with the tick's replan_, the worker
+  // frees what comes back.
+  std::thread replan_thread_;
+  std::mutex replan_request_mutex_;
+  std::condition_variable replan_cv_;
+  std::unique_ptr<ReplanRequest> replan_request_;
+  bool replan_request_pending_ = false;
+  bool replan_stop_ = false;
+  std::atomic<bool> replan_busy_{false};
+  std::mutex replan_result_mutex_;
+  std::unique_ptr<Replan> replan_published_;
+  std::unique_ptr<Replan> replan_retired_;
+
   // Tick thread only.
   std::unique_ptr<RunSetup> run_;
   std::uint64_t seen_epoch_ = 0;
@@ -284,10 +346,27 @@ class DockingController {
   double tracking_error_m_ = 0.0;
   bool tracking_ = false;
   std::array<char, 160> pending_detail_{};  // the numbers behind this tick's event
+  // re-plans
+  std::unique_ptr<Replan> replan_;  // the plan the tick tracks (tick-owned)
+  bool replan_active_ = false;
+  solver::JointVector replan_q_;  // the active plan's positions this tick
+  std::uint64_t replan_awaited_ = 0;  // id of the request in flight (0: none)
+  std::uint64_t replan_next_id_ = 0;
+  double replan_requested_at_ = -1e300;
+  std::uint64_t seen_restarts_ = 0;
+  double grace_t0_ = 0.0;  // the tracking-error grace runs from here (SERVOING, or a jump)
+  std::uint64_t replans_requested_ = 0, replans_ = 0, replans_dropped_ = 0;
+  std::array<char, 160> replan_drop_{};
+  const char* replan_cause_ = "";  // a string literal
+  std::uint64_t phase_entries_ = 0;  // a re-plan belongs to the phase entry that requested it
+  bool target_jumped_ = false;  // the latest IK target moved faster than a joint can
+  VehicleEstimate estimate_;    // this tick's estimate, extrapolated to now
 
   // Status for status(): written by the tick under status_mutex_.
   mutable std::mutex status_mutex_;
   StatusSnapshot status_numbers_;
+  std::array<char, 160> status_replan_drop_{};
+  const char* status_replan_cause_ = "";
 };
 
 }  // namespace dockplan::planner::docking
