@@ -62,6 +62,10 @@ struct LoopRecord {
   Phase phase_before_fallback = Phase::kIdle;
   int limit_violations = 0;  // setpoints beyond a position, velocity or acceleration limit
   double jumped_s = kInf;
+  // At the first DOCKING tick: the TCP against the vehicle's true grasp point, m.
+  double capture_error_m = kInf;
+  double capture_lateral_error_m = kInf;  // its part in the projection plane
+  double mean_tracking_error_m = 0.0;     // over the SERVOING ticks, against the prediction
 };
 
 // How the vehicle drifts: from the moment SERVOING starts, or once it is within a distance of the
@@ -77,6 +81,9 @@ struct Scenario {
   bool noisy = false;
   // Only 1 Hz USBL fixes (no DVL-INS): 5 cm noise, 0.3 s late, no velocity.
   bool usbl_only = false;
+  double usbl_noise_m = 0.05;   // per axis, 1σ
+  double usbl_bearing_deg = 0.0;  // 1σ of each bearing angle, seen from the DS origin
+  int usbl_outlier_every = 0;   // every n-th fix 2 m off (0: none)
   double start_at_s = 0.0;  // when the operator sends START
   bool arm_stalls_in_servoing = false;  // the joint states stop following the setpoints
   double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
@@ -103,6 +110,8 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
     return Eigen::Vector3d(sigma * gauss(rng), sigma * gauss(rng), sigma * gauss(rng));
   };
   int usbl_fixes = 0;
+  int servo_ticks = 0;
+  double tracking_sum = 0.0;
   const double dt = scenario.dt_s;
   const int per_state = static_cast<int>(std::lround(0.1 / dt));  // 10 Hz navigation
   for (int k = 0; k * dt <= scenario.duration_s; ++k) {
@@ -123,8 +132,19 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       VehicleStateSample fix = vehicle.sample(now - 0.3);
       fix.source = "usbl";
       fix.has_velocity = false;
-      for (int i = 0; i < 3; ++i) fix.covariance[static_cast<std::size_t>(i * 7)] = 0.05 * 0.05;
-      fix.p_DV += noise3(0.05);
+      // Bearing noise: perpendicular to the line of sight, growing with range.
+      const double range = fix.p_DV.norm();
+      const double bearing = scenario.usbl_bearing_deg * std::numbers::pi / 180.0;
+      const Eigen::Vector3d los = fix.p_DV / range;
+      const Eigen::Vector3d n1 = los.cross(Eigen::Vector3d::UnitZ()).normalized();
+      const Eigen::Vector3d n2 = los.cross(n1);
+      const double sigma = std::hypot(scenario.usbl_noise_m, range * bearing);
+      for (int i = 0; i < 3; ++i) fix.covariance[static_cast<std::size_t>(i * 7)] = sigma * sigma;
+      fix.p_DV += noise3(scenario.usbl_noise_m) +
+                  range * bearing * (gauss(rng) * n1 + gauss(rng) * n2);
+      if (scenario.usbl_outlier_every > 0 && ++usbl_fixes % scenario.usbl_outlier_every == 0) {
+        fix.p_DV.y() += 2.0;
+      }
       EXPECT_TRUE(controller.offer_vehicle_state(fix, now).accepted());
       record.last_state_stamp_s = now - 0.3;
     }
@@ -183,6 +203,17 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
                 << " ttc " << status.time_to_capture_s << "\n";
     }
     if (result.phase == Phase::kServoing && record.servo_start_s == kInf) record.servo_start_s = now;
+    if (result.phase == Phase::kServoing) {
+      ++servo_ticks;
+      tracking_sum += status.tracking_error_m;
+    }
+    if (result.phase == Phase::kDocking && record.capture_error_m == kInf) {
+      const Eigen::Vector3d off =
+          servo_chain().tip_pose(setpoint.q.data()).p_RT - vehicle.position(now);
+      const solver::ApproachDirection d = servo_direction();
+      record.capture_error_m = off.norm();
+      record.capture_lateral_error_m = std::hypot(d.h().dot(off), d.w().dot(off));
+    }
     if (result.phase == Phase::kFallback && record.fallback_s == kInf) {
       record.fallback_s = now;
       record.fallback_reason = status.reason;
@@ -204,6 +235,12 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
             << " s; largest tracking error before fallback "
             << record.max_tracking_error_before_fallback_m << " m\n";
   EXPECT_EQ(record.limit_violations, 0);
+  record.mean_tracking_error_m = servo_ticks > 0 ? tracking_sum / servo_ticks : 0.0;
+  if (record.capture_error_m < kInf) {
+    std::cout << "at capture the TCP is " << record.capture_error_m << " m from the true grasp "
+              << "point (" << record.capture_lateral_error_m << " m sideways); mean tracking "
+              << "error in SERVOING " << record.mean_tracking_error_m << " m\n";
+  }
   return record;
 }
 
@@ -336,8 +373,75 @@ TEST(DockingLoop, DocksOnOneHertzUsblFixesAlone) {
   s.usbl_only = true;
   s.duration_s = 30.0;
   const LoopRecord r = run_loop(controller, s);
+  (void)r.docked_s;
   EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
                                            << r.fallback_reason;
+}
+
+// A steady current the filter has seen for 10 fixes before START, on position-only 1 Hz fixes.
+Scenario usbl_drift() {
+  Scenario s = approach(-0.1);
+  s.start_at_s = 10.0;
+  s.vehicle.s0_m -= 0.5 * s.start_at_s;
+  s.vehicle.u0_m = -0.1 - 0.5 * metric_at(-0.1, 0.0) * (s.start_at_s + 1.0);
+  s.vehicle.drift_from_s = 0.0;
+  s.vehicle.u_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.drift_within_m = -kInf;  // drifting all along, not from SERVOING on
+  s.usbl_only = true;
+  s.duration_s = 30.0;
+  return s;
+}
+
+// 1 Hz USBL alone (5 cm and 0.2° noise, 0.3 s late, every fifth fix an outlier 2 m off) with the
+// defaults but for the state timeout: the innovation of each fix is blended in over the fix
+// period and the drift extrapolated only as far as it is known, so the predicted path moves
+// smoothly and the arm stays on it; docks. This is near the edge of what 1 Hz fixes allow: with
+// 0.5° bearing noise this seed's tracking error reaches the 0.15 m bound, and with every fourth
+// fix an outlier the TCP ends 0.2 m from the true grasp point (the filter's own belief is off).
+TEST(DockingLoop, DocksOnOneHertzUsblWithOnlyTheStateTimeoutRaised) {
+  ControllerOptions options;
+  options.state_timeout_s = 1.5;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = usbl_drift();
+  s.usbl_bearing_deg = 0.2;
+  s.usbl_outlier_every = 5;
+  const LoopRecord r = run_loop(controller, s);
+  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
+                                           << r.fallback_reason;
+  EXPECT_GT(controller.status().gated_samples, 0u);
+  // Caught: the TCP within the capture range of the vehicle's true grasp point.
+  EXPECT_LT(r.capture_error_m, options.capture_range_m + 0.05);
+}
+
+// Without the blend (innovation_blend_s = 0) the same vehicle's predicted path jumps at each fix:
+// the arm's tracking error against it is larger on average.
+TEST(DockingLoop, BlendingTheInnovationSmoothsTheTrackingOfOneHertzFixes) {
+  ControllerOptions options;
+  options.state_timeout_s = 1.5;
+  options.tracking_error_bound_m = 1.0;  // measure, do not fall back
+  options.capture_tolerance_m = 1e-6;    // and do not dock: servo the whole approach
+  Scenario s = usbl_drift();
+  s.duration_s = 15.0;
+  DockingController blended(servo_chain(), servo_analysis(), nullptr, options);
+  const LoopRecord with_blend = run_loop(blended, s);
+  options.innovation_blend_s = 0.0;
+  DockingController raw(servo_chain(), servo_analysis(), nullptr, options);
+  const LoopRecord without = run_loop(raw, s);
+  std::cout << "mean tracking error: blended " << with_blend.mean_tracking_error_m << " m, raw "
+            << without.mean_tracking_error_m << " m\n";
+  EXPECT_LT(with_blend.mean_tracking_error_m, without.mean_tracking_error_m);
+}
+
+// The staleness reason says when a source's own rate cannot meet the timeout.
+TEST(DockingLoop, StaleReasonNamesASourceTooSlowForTheTimeout) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});  // 0.5 s
+  Scenario s = usbl_drift();
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("source 'usbl' arrives every 1.00 s, 0.30 s late: raise "
+                                   "--state-timeout above its period + latency, 1.30 s"),
+            std::string::npos)
+      << r.fallback_reason;
 }
 
 TEST(DockingLoop, FallsBackOnLateralSpeedAtTwiceTheMetricBeforeTheTrackingErrorExceedsDth) {
@@ -369,6 +473,7 @@ TEST(DockingLoop, FallsBackOnLateralSpeedKnownBeforeServoing) {
 // its current path is in Q but the predicted one is out of the arm's reach.
 TEST(DockingLoop, FallsBackWhenThePredictedPathHasNoDockingPose) {
   ControllerOptions options;
+  options.max_drift_std_m = 0.0;  // extrapolate the drift over the whole (10 s) horizon
   DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
   Scenario s = approach(-0.1);
   s.vehicle.approach_speed_mps = 0.0;

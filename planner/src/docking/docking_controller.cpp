@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
@@ -47,6 +48,13 @@ void validate(const ControllerOptions& o) {
               o.lateral_speed_margin < 1.0,
           "lateral_speed_margin", o.lateral_speed_margin, "must be in [0, 1)");
   positive(o.max_capture_time_s, "max_capture_time_s");
+  non_negative(o.lateral_speed_sigmas, "lateral_speed_sigmas");
+  non_negative(o.max_drift_std_m, "max_drift_std_m");
+  require(std::isfinite(o.innovation_blend_s), "innovation_blend_s", o.innovation_blend_s,
+          "must be finite");
+  positive(o.replan_agreement_m, "replan_agreement_m");
+  positive(o.replan_max_age_s, "replan_max_age_s");
+  non_negative(o.replan_interval_s, "replan_interval_s");
   require(o.ik_failure_ticks >= 1, "ik_failure_ticks", o.ik_failure_ticks, "must be >= 1");
   require(std::isfinite(o.target_velocity_smoothing) && o.target_velocity_smoothing > 0.0 &&
               o.target_velocity_smoothing <= 1.0,
@@ -120,6 +128,7 @@ struct DockingController::Replan {
 struct DockingController::PendingSample {
   VehicleStateSample sample;
   double receive_time_s = 0.0;
+  int source_slot = -1;  // in rates_
 };
 
 struct DockingController::Preparation {
@@ -213,8 +222,32 @@ IntakeResult DockingController::offer_vehicle_state(const VehicleStateSample& sa
     --pending_count_;
     ++pending_dropped_;
   }
+  // The source's rate: the running mean of its stamp differences (weight 0.2: a few fixes).
+  int slot = -1;
+  for (int k = 0; k < rate_count_; ++k) {
+    if (std::strncmp(rates_[k].name.data(), checked.source.c_str(), rates_[k].name.size() - 1) ==
+        0) {
+      slot = k;
+    }
+  }
+  if (slot < 0 && rate_count_ < kMaxRateSources) {
+    slot = rate_count_++;
+    std::snprintf(rates_[slot].name.data(), rates_[slot].name.size(), "%s", checked.source.c_str());
+  }
+  if (slot >= 0) {
+    SourceRate& r = rates_[slot];
+    const double latency = std::isfinite(receive_time_s) ? std::max(0.0, receive_time_s - checked.stamp_s) : 0.0;
+    if (r.count >= 1) {
+      const double period = checked.stamp_s - r.last_stamp_s;
+      r.period_s = r.count == 1 ? period : r.period_s + 0.2 * (period - r.period_s);
+    }
+    r.latency_s = r.count == 0 ? latency : r.latency_s + 0.2 * (latency - r.latency_s);
+    r.last_stamp_s = checked.stamp_s;
+    ++r.count;
+  }
   pending_[pending_count_].sample = checked;
   pending_[pending_count_].receive_time_s = receive_time_s;
+  pending_[pending_count_].source_slot = slot;
   ++pending_count_;
   newest_state_stamp_ = std::max(newest_state_stamp_, checked.stamp_s);
   return result;
@@ -451,7 +484,10 @@ void DockingController::drain_inputs() {
       drained_[k].sample.covariance = pending_[k].sample.covariance;
       drained_[k].sample.has_velocity = pending_[k].sample.has_velocity;
       drained_[k].receive_time_s = pending_[k].receive_time_s;
+      drained_[k].source_slot = pending_[k].source_slot;
     }
+    tick_rates_ = rates_;
+    tick_rate_count_ = rate_count_;
     pending_count_ = 0;
     joint_copy_valid_ = has_joint_state_;
     if (has_joint_state_) {
@@ -463,7 +499,8 @@ void DockingController::drain_inputs() {
     shared_started_ = started_;
   }
   for (int k = 0; k < drained_count_; ++k) {
-    estimator_.update(drained_[k].sample, drained_[k].receive_time_s);
+    const EstimatorUpdate u = estimator_.update(drained_[k].sample, drained_[k].receive_time_s);
+    if (u == EstimatorUpdate::kUpdated) updated_source_ = drained_[k].source_slot;
   }
 }
 
@@ -484,6 +521,7 @@ void DockingController::enter_phase(Phase phase, double now_s) {
       capture_held_s_ = 0.0;
       grace_t0_ = now_s;
       seen_restarts_ = estimator_.restarts();
+      smoothed_valid_ = false;  // the blend starts from the filter's estimate
       break;
     case Phase::kFallback:
       fallback_stage_ = FallbackStage::kHolding;
@@ -559,16 +597,23 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   const RunSetup& run = *run_;
   const double state_age = now_s - estimator_.stamp();
   if (!estimator_.initialised() || state_age > options_.state_timeout_s) {
-    set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)",
-               estimator_.initialised() ? state_age : INFINITY, options_.state_timeout_s);
+    stale_detail(estimator_.initialised() ? state_age : INFINITY);
     return PhaseEvent::kVehicleStateStale;
   }
-  estimate_ = estimator_.predict(now_s);
+  blend_estimate(now_s);
   const VehicleEstimate& estimate = estimate_;
   const DirectionAnalysis& direction =
       analysis_.directions[static_cast<std::size_t>(run.direction_index)];
   prediction_ = predict_path(estimate, *run.direction, p_DR_, target_s_, estimate.latency_s,
-                             direction, {options_.max_capture_time_s, 0.02});
+                             direction,
+                             {options_.max_capture_time_s, 0.02, options_.max_drift_std_m});
+  // The safety check judges the filter's own velocity, not the blended one: blending must not
+  // delay a fallback by up to a fix period.
+  {
+    const solver::ApproachDirection& d = *run.direction;
+    const Eigen::Vector3d v = estimator_velocity_;
+    prediction_.lateral_speed_mps = std::hypot(d.h().dot(v), d.w().dot(v));
+  }
   const PathPrediction& p = prediction_;
   if (!p.current.in_guaranteed_region) {
     set_detail("path (u, v) = (%.3f, %.3f) m, m(P) = %.3f m/s", p.u_m, p.v_m, p.current.metric_mps);
@@ -576,8 +621,11 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   }
   // The first fix of a position-only source says nothing about velocity: judge from the second.
   const double allowed = (1.0 - options_.lateral_speed_margin) * p.current.metric_mps;
-  if (estimator_.updates() >= 1 && p.lateral_speed_mps > allowed) {
-    set_detail("%.3f m/s > (1 - margin) m(P) = %.3f m/s, m(P) = %.3f m/s", p.lateral_speed_mps,
+  const double confident =
+      p.lateral_speed_mps - options_.lateral_speed_sigmas * p.lateral_speed_std_mps;
+  if (estimator_.updates() >= 1 && confident > allowed) {
+    set_detail("%.3f m/s (%.3f m/s less %.1f sigma) > (1 - margin) m(P) = %.3f m/s, m(P) = "
+               "%.3f m/s", confident, p.lateral_speed_mps, options_.lateral_speed_sigmas,
                allowed, p.current.metric_mps);
     return PhaseEvent::kLateralSpeedExceeded;
   }
@@ -587,6 +635,70 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
     return PhaseEvent::kNoDockingPose;
   }
   return std::nullopt;
+}
+
+// The staleness reason; when even the promptest source cannot meet the timeout (its period plus
+// its latency exceed it), say so and what to raise: a 1 Hz USBL alone never meets 0.5 s.
+void DockingController::stale_detail(double state_age_s) {
+  int best = -1;
+  for (int k = 0; k < tick_rate_count_; ++k) {
+    const SourceRate& r = tick_rates_[k];
+    if (r.count < 2) continue;
+    if (best < 0 || r.period_s + r.latency_s <
+                        tick_rates_[best].period_s + tick_rates_[best].latency_s) {
+      best = k;
+    }
+  }
+  if (best >= 0) {
+    const SourceRate& r = tick_rates_[best];
+    const double needed = r.period_s + r.latency_s;
+    if (needed > options_.state_timeout_s) {
+      set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f); source '%s' arrives "
+                 "every %.2f s, %.2f s late: raise --state-timeout above its period + latency, "
+                 "%.2f s",
+                 state_age_s, options_.state_timeout_s, r.name.data(), r.period_s, r.latency_s,
+                 needed);
+      return;
+    }
+  }
+  set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)", state_age_s,
+             options_.state_timeout_s);
+}
+
+// estimate_ = the filter's estimate at now, with the innovation of its latest update blended in
+// over the source's period: between the fixes of a slow source the predicted path then moves
+// smoothly from where it was toward where the filter says, instead of jumping at each fix.
+void DockingController::blend_estimate(double now_s) {
+  estimate_ = estimator_.predict(now_s);
+  estimator_velocity_ = estimate_.v_mps;
+  const bool restarted = estimator_.restarts() != seen_restarts_;
+  const std::uint64_t updates = estimator_.updates();
+  if (options_.innovation_blend_s == 0.0 || !smoothed_valid_ || restarted) {
+    blend_p_.setZero();
+    blend_v_.setZero();
+    blend_s_ = 0.0;
+  } else if (updates != seen_updates_) {
+    double period = options_.innovation_blend_s;
+    if (period < 0.0) {
+      period = updated_source_ >= 0 && tick_rates_[updated_source_].count >= 2
+                   ? std::min(2.0, tick_rates_[updated_source_].period_s)
+                   : 0.0;
+    }
+    // The offset of where the blended estimate was heading from the new one, faded out from now.
+    const Eigen::Vector3d p_was = smoothed_p_ + smoothed_v_ * (now_s - smoothed_t_);
+    blend_p_ = p_was - estimate_.p_m;
+    blend_v_ = smoothed_v_ - estimate_.v_mps;
+    blend_t0_ = now_s;
+    blend_s_ = std::max(0.0, period);
+  }
+  seen_updates_ = updates;
+  const double w = blend_s_ > 0.0 ? std::max(0.0, 1.0 - (now_s - blend_t0_) / blend_s_) : 0.0;
+  estimate_.p_m += w * blend_p_;
+  estimate_.v_mps += w * blend_v_;
+  smoothed_p_ = estimate_.p_m;
+  smoothed_v_ = estimate_.v_mps;
+  smoothed_t_ = now_s;
+  smoothed_valid_ = true;
 }
 
 // Warm IK on the predicted path: from the current target (continues its branch), else from the

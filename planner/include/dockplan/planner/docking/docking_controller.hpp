@@ -61,11 +61,26 @@ struct ControllerOptions {
   /// FALLBACK when the estimated lateral speed exceeds (1 − margin)·m(P) of the current path
   /// [0.1]. m(P) is the acceleration-aware metric (see DockingController).
   double lateral_speed_margin = 0.1;
+  /// ... judged on the estimate less this many standard deviations of it (the filter's velocity
+  /// covariance) [1]: a fallback needs the speed to exceed the metric with some confidence. A
+  /// position-only 1 Hz source's velocity is uncertain by ~0.05 m/s, and its noise alone would
+  /// otherwise trip the check; a DVL-INS's ~0.01 m/s barely delays it. 0: the estimate itself.
+  double lateral_speed_sigmas = 1.0;
   /// Upper bound of the predicted time to capture, s [10].
   double max_capture_time_s = 10.0;
+  /// The drift is extrapolated toward capture only as far as its 1σ (from the filter's velocity
+  /// covariance) stays below this, m [0.05] (PredictionOptions::max_drift_std_m; 0: the whole
+  /// horizon). A DVL-INS's drift is known to ~0.01 m/s and is extrapolated the whole way; a
+  /// 1 Hz USBL's ~0.07 m/s only ~0.7 s: the arm then follows the path the vehicle is on.
+  double max_drift_std_m = 0.05;
   /// Consecutive ticks without a docking pose on the predicted path before FALLBACK [10]
   /// (the arm keeps its last target meanwhile).
   int ik_failure_ticks = 10;
+  /// Each fix's innovation (the jump of the filter's position and velocity at an update) is
+  /// blended in linearly over this long, so the predicted path does not jump at every fix of a
+  /// slow source, s [-1: the measured period of the source that sent the fix, at most 2 s; 0:
+  /// no blending]. A restart of the filter (a real jump of the vehicle) is never blended.
+  double innovation_blend_s = -1.0;
   /// Weight of a new IK target's rate in the filtered target velocity fed to the online step
   /// [0.2]: the rate of successive IK solutions is noisy, its mean is the drift.
   double target_velocity_smoothing = 0.2;
@@ -222,6 +237,17 @@ class DockingController {
   struct ReplanRequest;   // what the tick asks the re-plan worker for
   struct Replan;          // the re-plan worker's result
   enum class FallbackStage { kHolding, kRetreating };
+  // How often one navigation source's samples arrive, and how late: measured from their stamps.
+  struct SourceRate {
+    std::array<char, 32> name{};
+    double last_stamp_s = 0.0;
+    double period_s = 0.0;   // running mean of stamp differences
+    double latency_s = 0.0;  // running mean of receive − stamp
+    int count = 0;
+  };
+  static constexpr int kMaxRateSources = 8;
+  void blend_estimate(double now_s);
+  void stale_detail(double state_age_s);
 
   CommandOutcome command(PhaseEvent event, double now_s);
   CommandOutcome refuse(std::string message);
@@ -276,6 +302,8 @@ class DockingController {
   double newest_state_stamp_ = -1e300;
   JointStateSample joint_state_;
   bool has_joint_state_ = false;
+  std::array<SourceRate, kMaxRateSources> rates_{};  // per navigation source, measured
+  int rate_count_ = 0;
   solver::JointVector shared_commanded_q_;
   bool shared_started_ = false;
 
@@ -283,7 +311,7 @@ class DockingController {
   mutable std::mutex command_mutex_;
   Phase phase_ = Phase::kIdle;
   const char* reason_ = "";
-  std::array<char, 160> detail_{};
+  std::array<char, 256> detail_{};
   std::uint64_t changes_ = 0;
   std::uint64_t command_epoch_ = 0;
   std::unique_ptr<RunSetup> setup_;
@@ -345,7 +373,18 @@ class DockingController {
   PathPrediction prediction_;
   double tracking_error_m_ = 0.0;
   bool tracking_ = false;
-  std::array<char, 160> pending_detail_{};  // the numbers behind this tick's event
+  std::array<char, 256> pending_detail_{};  // the numbers behind this tick's event
+  // Innovation blending (ControllerOptions::innovation_blend_s).
+  std::uint64_t seen_updates_ = 0;
+  bool smoothed_valid_ = false;
+  double smoothed_t_ = 0.0;
+  Eigen::Vector3d smoothed_p_ = Eigen::Vector3d::Zero(), smoothed_v_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d blend_p_ = Eigen::Vector3d::Zero(), blend_v_ = Eigen::Vector3d::Zero();
+  double blend_t0_ = 0.0, blend_s_ = 0.0;
+  Eigen::Vector3d estimator_velocity_ = Eigen::Vector3d::Zero();  // unblended, for the check
+  int updated_source_ = -1;  // source slot of the newest sample the filter took this tick
+  std::array<SourceRate, kMaxRateSources> tick_rates_{};  // copied from rates_ at each drain
+  int tick_rate_count_ = 0;
   // re-plans
   std::unique_ptr<Replan> replan_;  // the plan the tick tracks (tick-owned)
   bool replan_active_ = false;

@@ -19,6 +19,11 @@ struct PredictionOptions {
   /// Approach speeds below this count as not approaching (time to capture = the bound), m/s
   /// [0.02].
   double min_approach_speed_mps = 0.02;
+  /// The drift is extrapolated only as far ahead as its 1σ stays below this, m [0: as far as the
+  /// horizon]: the lateral offset is predicted over min(horizon, this / lateral_speed_std_mps).
+  /// A position-only 1 Hz source knows the drift to ~0.07 m/s; extrapolated 4 s ahead that is a
+  /// path 0.3 m off, farther than not predicting at all.
+  double max_drift_std_m = 0.0;
 };
 
 /// The grid path of a direction analysis nearest an offset (u, v).
@@ -44,6 +49,9 @@ struct PathPrediction {
   double distance_to_grasp_m = 0.0;  ///< s_grasp − s: along-path distance still to go, m
   double time_to_capture_s = 0.0;  ///< distance / approach speed, in [0, max_capture_time_s]
   double horizon_s = 0.0;          ///< time_to_capture_s + latency: how far ahead u, v are predicted
+  /// How far ahead the drift is extrapolated: horizon_s, or less (PredictionOptions::
+  /// max_drift_std_m), s.
+  double drift_horizon_s = 0.0;
   double predicted_u_m = 0.0, predicted_v_m = 0.0;  ///< path offsets at capture, m
   GridPathAssessment current;  ///< the analysis at the current path (u_m, v_m)
 };
