@@ -183,5 +183,119 @@ TEST(OnlineStep, RandomInputsNeverLeaveALimit) {
   EXPECT_EQ(steps, 100000);
 }
 
+// Jerk limits at jerk_ratio × the acceleration limits.
+MotionLimits jerk_limits(double jerk_ratio) {
+  MotionLimits L = motion_limits();
+  L.jerk = jerk_ratio * L.acceleration;
+  return L;
+}
+
+// With jerk limits, over random states, moving and jumping targets (sometimes beyond the limits
+// or NaN) and jittering, NaN or late dt: no output leaves a position, velocity, acceleration or
+// jerk limit (the acceleration changes by at most jerk·dt per cycle), or carries a NaN.
+TEST(OnlineStep, JerkLimitedRandomInputsNeverLeaveALimit) {
+  std::mt19937_64 rng(2025);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  long long steps = 0;
+  for (const double ratio : {2.0, 10.0, 50.0}) {
+    const MotionLimits L = jerk_limits(ratio);
+    for (int run = 0; run < 100; ++run) {
+      OnlineStep step(L, kDt);
+      ASSERT_TRUE(step.jerk_limited());
+      JointVector q = random_q(rng, 1.0);
+      JointVector qd = JointVector::Zero(L.dof());
+      for (int i = 0; i < L.dof(); ++i) qd[i] = (2.0 * unit(rng) - 1.0) * L.velocity[i];
+      step.make_safe(&q, &qd);
+      JointVector qdd = JointVector::Zero(L.dof());
+      JointVector target = random_q(rng, 1.4);
+      JointVector target_qd = JointVector::Zero(L.dof());
+      for (int k = 0; k < 500; ++k, ++steps) {
+        const double r = unit(rng);
+        if (r < 0.05) target = random_q(rng, 1.4);
+        if (r < 0.02) target[static_cast<int>(unit(rng) * L.dof()) % L.dof()] = nan;
+        if (r > 0.97) {
+          for (int i = 0; i < L.dof(); ++i) target_qd[i] = (4.0 * unit(rng) - 2.0) * L.velocity[i];
+        }
+        const double dt = unit(rng) < 0.01 ? (unit(rng) < 0.5 ? nan : 1.0) : kDt * (0.5 + unit(rng));
+        OnlineInput in = input_from(q, qd, target, target_qd, dt);
+        in.qdd = qdd;
+        OnlineOutput out;
+        if (unit(rng) < 0.02) {
+          step.hold(q, qd, qdd, dt, &out);
+        } else {
+          step.update(in, &out);
+        }
+        const double used_dt = std::isfinite(dt) && dt > 0.0 ? std::min(dt, 4.0 * kDt) : kDt;
+        expect_within_limits(L, qd, out, used_dt);
+        for (int i = 0; i < L.dof(); ++i) {
+          ASSERT_LE(std::abs(out.qdd[i] - qdd[i]), L.jerk[i] * used_dt * (1.0 + 1e-9))
+              << "ratio " << ratio << " run " << run << " step " << k << " joint " << i;
+        }
+        q = out.q;
+        qd = out.qd;
+        qdd = out.qdd;
+        if (!target.allFinite()) target = random_q(rng, 1.0);
+      }
+    }
+  }
+  EXPECT_EQ(steps, 150000);
+}
+
+// A target running into a position limit at full speed: the jerk-limited braking (longer than
+// the acceleration-limited one) still stops the joint inside the limit, the jerk kept.
+TEST(OnlineStep, JerkLimitedBrakesBeforeThePositionLimit) {
+  const MotionLimits L = jerk_limits(5.0);
+  OnlineStep step(L, kDt);
+  const int n = L.dof();
+  JointVector q = 0.5 * (L.lower + L.upper), qd = JointVector::Zero(n), qdd = JointVector::Zero(n);
+  const JointVector target_qd = 0.95 * L.velocity;
+  double closest = 1e300;
+  for (int k = 0; k < 3000; ++k) {
+    OnlineInput in = input_from(q, qd, L.upper, target_qd);
+    in.qdd = qdd;
+    OnlineOutput out;
+    step.update(in, &out);
+    expect_within_limits(L, qd, out, kDt);
+    for (int i = 0; i < n; ++i) {
+      ASSERT_LE(std::abs(out.qdd[i] - qdd[i]), L.jerk[i] * kDt * (1.0 + 1e-9));
+      closest = std::min(closest, L.upper[i] - out.q[i]);
+    }
+    q = out.q;
+    qd = out.qd;
+    qdd = out.qdd;
+  }
+  EXPECT_GE(closest, 0.0);
+  EXPECT_LT(qd.cwiseAbs().maxCoeff(), 1e-6);  // at rest at the limit
+}
+
+// Rest to rest with jerk limits the joints settle on the target (no limit cycle), later than
+// the jerk-free synchronized time.
+TEST(OnlineStep, JerkLimitedRestToRestSettles) {
+  const MotionLimits L = jerk_limits(10.0);
+  std::mt19937_64 rng(8);
+  for (int trial = 0; trial < 20; ++trial) {
+    const JointVector q0 = random_q(rng, 0.9), qf = random_q(rng, 0.9);
+    OnlineStep step(L, kDt);
+    const int n = L.dof();
+    JointVector q = q0, qd = JointVector::Zero(n), qdd = JointVector::Zero(n);
+    int k = 0;
+    for (; k < 2000; ++k) {
+      OnlineInput in = input_from(q, qd, qf, JointVector::Zero(n));
+      in.qdd = qdd;
+      OnlineOutput out;
+      step.update(in, &out);
+      q = out.q;
+      qd = out.qd;
+      qdd = out.qdd;
+      if ((q - qf).cwiseAbs().maxCoeff() < 1e-6 && qd.cwiseAbs().maxCoeff() < 1e-6 &&
+          qdd.cwiseAbs().maxCoeff() < 1e-6) {
+        break;
+      }
+    }
+    EXPECT_LT(k, 2000) << "trial " << trial << ": error " << (q - qf).cwiseAbs().maxCoeff();
+  }
+}
+
 }  // namespace
 }  // namespace dockplan::solver

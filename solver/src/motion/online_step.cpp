@@ -48,6 +48,37 @@ JointProfile relative_profile(double e0, double w0, double cap_pos, double cap_n
   return p;
 }
 
+// Displacement over t of a constant-jerk piece from (v, a).
+double travel(double v, double a, double j, double t) {
+  return v * t + 0.5 * a * t * t + j * t * t * t / 6.0;
+}
+
+// The farthest forward travel from speed v >= 0 and acceleration a to rest with |jerk| <= j and
+// |a| <= A: ramp the acceleration down to a peak deceleration (held at −A when needed), then back
+// up to 0 just as the speed reaches 0. Already braking harder than that needs, the acceleration
+// ramps up at once and the speed reaches 0 first.
+double jerk_stop_travel(double v, double a, double j, double A) {
+  if (v <= 0.0 && a <= 0.0) return 0.0;
+  v = std::max(0.0, v);
+  if (a < 0.0 && v < a * a / (2.0 * j)) {
+    const double t = (-a - std::sqrt(std::max(0.0, a * a - 2.0 * j * v))) / j;
+    return travel(v, a, j, t);
+  }
+  double peak = -std::sqrt(v * j + 0.5 * a * a);
+  double t2 = 0.0;
+  if (peak < -A) {
+    peak = -A;
+    t2 = std::max(0.0, (v + (a * a - 2.0 * A * A) / (2.0 * j)) / A);
+  }
+  const double t1 = std::max(0.0, (a - peak) / j), t3 = -peak / j;
+  double d = travel(v, a, -j, t1);
+  double w = v + a * t1 - 0.5 * j * t1 * t1;
+  d += travel(w, peak, 0.0, t2);
+  w += peak * t2;
+  d += travel(w, peak, j, t3);
+  return d;
+}
+
 }  // namespace
 
 std::string_view to_string(OnlineResult result) {
@@ -82,6 +113,99 @@ OnlineStep::OnlineStep(const MotionLimits& limits, double nominal_dt_s,
     // partial step brakes softer); with every dt <= max_dt this margin keeps the invariant.
     margin_[i] = amax_[i] * max_dt_ * max_dt_ / 8.0;
   }
+  if (limits.jerk.size() != 0) {
+    if (limits.jerk.size() != dof_) {
+      throw std::invalid_argument("OnlineStep: " + std::to_string(limits.jerk.size()) +
+                                  " jerk limits for " + std::to_string(dof_) + " joints");
+    }
+    for (int i = 0; i < dof_; ++i) {
+      if (!std::isfinite(limits.jerk[i]) || limits.jerk[i] <= 0.0) {
+        throw std::invalid_argument("OnlineStep: jerk[" + std::to_string(i) + "] = " +
+                                    std::to_string(limits.jerk[i]) + ": must be finite and > 0");
+      }
+      jmax_[i] = limits.jerk[i];
+      // The braking ramps switch at cycle boundaries, not at their exact times: each switch can
+      // cost up to a cycle of the largest acceleration and of the largest jerk.
+      jerk_margin_[i] = margin_[i] + amax_[i] * max_dt_ * max_dt_ + jmax_[i] * max_dt_ * max_dt_ * max_dt_;
+    }
+    jerk_limited_ = true;
+  }
+}
+
+double OnlineStep::jerk_stop_distance(int i, double v, double a) const {
+  return jerk_stop_travel(v, a, jmax_[i], amax_[i]);
+}
+
+// With jerk limits: within the limits, the acceleration can ramp to 0 before the velocity limit,
+// and the jerk-limited braking stops before the position limit on the side the joint moves to.
+bool OnlineStep::jerk_safe(int i, double q, double v, double a, double slack) const {
+  if (!(q >= lower_[i] && q <= upper_[i] && std::abs(v) <= vmax_[i] && std::abs(a) <= amax_[i])) {
+    return false;
+  }
+  const double j = jmax_[i];
+  if (a > 0.0 && v + a * a / (2.0 * j) > vmax_[i] + slack) return false;
+  if (a < 0.0 && v - a * a / (2.0 * j) < -vmax_[i] - slack) return false;
+  if ((v > 0.0 || a > 0.0) && q + jerk_stop_distance(i, v, a) + jerk_margin_[i] > upper_[i] + slack) {
+    return false;
+  }
+  if ((v < 0.0 || a < 0.0) && q - jerk_stop_distance(i, -v, -a) - jerk_margin_[i] < lower_[i] - slack) {
+    return false;
+  }
+  return true;
+}
+
+// One cycle with the acceleration ramping linearly from a0 to a1 (|a1 − a0| <= jerk·dt): a1 the
+// nearest to a_wanted that keeps jerk_safe(); every bound on a1 is monotone, so a bisection.
+OnlineStep::JointState OnlineStep::jerk_joint(int i, double q0, double v0, double a0,
+                                              double a_wanted, double dt) const {
+  const double j = jmax_[i], A = amax_[i];
+  const auto q1 = [&](double a1) { return q0 + v0 * dt + a0 * dt * dt / 2.0 + (a1 - a0) * dt * dt / 6.0; };
+  const auto v1 = [&](double a1) { return v0 + 0.5 * (a0 + a1) * dt; };
+  const auto upper_ok = [&](double a1) {
+    const double q = q1(a1), v = v1(a1);
+    if (q > upper_[i] || v > vmax_[i]) return false;
+    if (a1 > 0.0 && v + a1 * a1 / (2.0 * j) > vmax_[i]) return false;
+    return !((v > 0.0 || a1 > 0.0) && q + jerk_stop_distance(i, v, a1) + jerk_margin_[i] > upper_[i]);
+  };
+  const auto lower_ok = [&](double a1) {
+    const double q = q1(a1), v = v1(a1);
+    if (q < lower_[i] || v < -vmax_[i]) return false;
+    if (a1 < 0.0 && v - a1 * a1 / (2.0 * j) < -vmax_[i]) return false;
+    return !((v < 0.0 || a1 < 0.0) && q - jerk_stop_distance(i, -v, -a1) - jerk_margin_[i] < lower_[i]);
+  };
+  double lo = std::max(-A, a0 - j * dt);
+  double hi = std::min(A, a0 + j * dt);
+  if (lo > hi) lo = hi = std::clamp(a0, -A, A);  // a0 beyond the limit (bad input): clamp it
+  const double window_lo = lo, window_hi = hi;
+  if (!upper_ok(hi)) {
+    double bad = hi, good = lo;
+    if (upper_ok(lo)) {
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (good + bad);
+        (upper_ok(mid) ? good : bad) = mid;
+      }
+    }
+    hi = good;
+  }
+  if (!lower_ok(lo)) {
+    double bad = lo, good = hi;
+    if (lower_ok(hi)) {
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (good + bad);
+        (lower_ok(mid) ? good : bad) = mid;
+      }
+    }
+    lo = good;
+  }
+  double a1 = 0.0;
+  if (lo <= hi) {
+    a1 = std::clamp(std::isfinite(a_wanted) ? a_wanted : 0.0, lo, hi);
+  } else {
+    // Outside the safe set (a start state that was not in it): brake as hard as the jerk allows.
+    a1 = v0 > 0.0 ? window_lo : window_hi;
+  }
+  a1 = std::clamp(a1, window_lo, window_hi);
+  return {std::clamp(q1(a1), lower_[i], upper_[i]), std::clamp(v1(a1), -vmax_[i], vmax_[i]), a1};
 }
 
 double OnlineStep::clamp_dt(double dt) const {
@@ -91,6 +215,7 @@ double OnlineStep::clamp_dt(double dt) const {
 
 double OnlineStep::braking_distance(int i, double speed) const {
   if (speed <= 0.0) return 0.0;
+  if (jerk_limited_) return jerk_stop_distance(i, speed, 0.0) + jerk_margin_[i];
   return speed * speed / (2.0 * amax_[i]) + margin_[i];
 }
 
@@ -126,6 +251,15 @@ void OnlineStep::make_safe(JointVector* q, JointVector* qd) const {
     const double room = v > 0.0 ? upper_[i] - p : p - lower_[i];
     const double allowed = std::sqrt(std::max(0.0, 2.0 * amax_[i] * (room - margin_[i])));
     if (std::abs(v) > allowed) v = sign(v) * allowed;
+    if (jerk_limited_ && v != 0.0 && !joint_safe(i, p, v, 0.0)) {
+      // The jerk-limited braking is longer: the largest safe speed, by bisection.
+      double good = 0.0, bad = std::abs(v);
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (good + bad);
+        (joint_safe(i, p, sign(v) * mid, 0.0) ? good : bad) = mid;
+      }
+      v = sign(v) * good;
+    }
   }
 }
 
@@ -201,6 +335,11 @@ OnlineStep::JointState OnlineStep::step_joint(int i, double q0, double v0, doubl
 
 void OnlineStep::hold(const JointVector& q, const JointVector& qd, double dt_s,
                       OnlineOutput* output) {
+  hold(q, qd, has_last_ ? last_qdd_ : JointVector::Zero(dof_), dt_s, output);
+}
+
+void OnlineStep::hold(const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                      double dt_s, OnlineOutput* output) {
   const double dt = clamp_dt(dt_s);
   JointVector q0 = q, v0 = qd;
   if (!finite(q0, dof_) || !finite(v0, dof_)) {
@@ -214,8 +353,18 @@ void OnlineStep::hold(const JointVector& q, const JointVector& qd, double dt_s,
   output->q.resize(dof_);
   output->qd.resize(dof_);
   output->qdd.resize(dof_);
+  const bool qdd_ok = finite(qdd, dof_);
   for (int i = 0; i < dof_; ++i) {
-    const JointState s = brake_joint(i, q0[i], v0[i], dt);
+    JointState s;
+    if (jerk_limited_) {
+      const double a0 = qdd_ok ? qdd[i] : (has_last_ ? last_qdd_[i] : 0.0);
+      // Along the curve a = −sign(v)·sqrt(2 j |v|): the acceleration reaches 0 with the speed.
+      const double a_wanted =
+          std::clamp(-sign(v0[i]) * std::sqrt(2.0 * jmax_[i] * std::abs(v0[i])), -amax_[i], amax_[i]);
+      s = jerk_joint(i, q0[i], v0[i], a0, a_wanted, dt);
+    } else {
+      s = brake_joint(i, q0[i], v0[i], dt);
+    }
     output->q[i] = s.q;
     output->qd[i] = s.v;
     output->qdd[i] = s.a;
@@ -223,6 +372,7 @@ void OnlineStep::hold(const JointVector& q, const JointVector& qd, double dt_s,
   output->filtered_joints = 0;
   last_q_ = output->q;
   last_qd_ = output->qd;
+  last_qdd_ = output->qdd;
   has_last_ = true;
 }
 
@@ -231,7 +381,7 @@ OnlineResult OnlineStep::update(const OnlineInput& input, OnlineOutput* output) 
   const bool target_ok = finite(input.target_q, dof_) && finite(input.target_qd, dof_);
   const bool dt_ok = std::isfinite(input.dt_s) && input.dt_s > 0.0;
   if (!state_ok || !target_ok || !dt_ok) {
-    hold(input.q, input.qd, input.dt_s, output);
+    hold(input.q, input.qd, input.qdd, input.dt_s, output);
     output->result = OnlineResult::kInvalidInput;
     return output->result;
   }
@@ -241,10 +391,31 @@ OnlineResult OnlineStep::update(const OnlineInput& input, OnlineOutput* output) 
   output->qdd.resize(dof_);
   int filtered = 0;
   bool reached = true;
+  const bool qdd_ok = finite(input.qdd, dof_);
   for (int i = 0; i < dof_; ++i) {
     bool joint_filtered = false;
-    const JointState s = step_joint(i, input.q[i], input.qd[i], input.target_q[i],
-                                    input.target_qd[i], dt, &joint_filtered);
+    JointState s;
+    if (!jerk_limited_) {
+      s = step_joint(i, input.q[i], input.qd[i], input.target_q[i], input.target_qd[i], dt,
+                     &joint_filtered);
+    } else {
+      const double a0 = qdd_ok ? input.qdd[i] : (has_last_ ? last_qdd_[i] : 0.0);
+      // A cascade the jerk filter can follow instead of the jerk-free bang-bang profile (whose
+      // switches a ramping acceleration overshoots into a limit cycle): the velocity wanted is
+      // the target's plus one closing the error, along a braking curve at half the acceleration
+      // limit far away (room for the ramps) and linear near the target; the acceleration wanted
+      // closes the velocity error at a rate the jerk allows. k_v = 4 k_p: critically damped.
+      const double vcap = options_.target_speed_fraction * vmax_[i];
+      const double vt = std::clamp(input.target_qd[i], -vcap, vcap);
+      const double e = input.q[i] - std::clamp(input.target_q[i], lower_[i], upper_[i]);
+      const double kv = std::min(0.5 * jmax_[i] / amax_[i], 0.3 / dt);
+      const double kp = 0.25 * kv;
+      const double closing = std::min(std::sqrt(amax_[i] * std::abs(e)), kp * std::abs(e));
+      const double v_wanted = std::clamp(vt - sign(e) * closing, -vcap, vcap);
+      const double a_wanted = std::clamp(kv * (v_wanted - input.qd[i]), -amax_[i], amax_[i]);
+      s = jerk_joint(i, input.q[i], input.qd[i], a0, a_wanted, dt);
+      joint_filtered = std::abs(s.a - a_wanted) > 1e-12;
+    }
     output->q[i] = s.q;
     output->qd[i] = s.v;
     output->qdd[i] = s.a;
@@ -258,6 +429,7 @@ OnlineResult OnlineStep::update(const OnlineInput& input, OnlineOutput* output) 
   output->result = reached ? OnlineResult::kReached : OnlineResult::kWorking;
   last_q_ = output->q;
   last_qd_ = output->qd;
+  last_qdd_ = output->qdd;
   has_last_ = true;
   return output->result;
 }

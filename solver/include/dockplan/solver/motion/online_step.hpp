@@ -1,7 +1,7 @@
 #pragma once
 // The online limit step (Ruckig-style contract): once per control cycle, from the current commanded
 // state toward a possibly moving target, the next state under position, velocity and acceleration
-// limits. Each step follows the time-optimal acceleration-limited profile to the target's moving
+// limits, and jerk limits when the MotionLimits carry them. Each step follows the time-optimal acceleration-limited profile to the target's moving
 // state (notes/servoing.md: feed the target velocity, no stop-and-go), then a safety filter makes
 // sure every joint can still brake before its position limits whatever comes next.
 
@@ -26,8 +26,9 @@ std::string_view to_string(OnlineResult result);
 struct OnlineInput {
   JointVector q;          ///< current commanded positions
   JointVector qd;         ///< current commanded velocities
-  JointVector qdd;        ///< current commanded accelerations (kept for the contract; unused
-                          ///< until jerk limits are supported)
+  JointVector qdd;        ///< current commanded accelerations: with jerk limits the next
+                          ///< acceleration is within jerk·dt of these (a NaN or wrongly sized
+                          ///< qdd counts as the last output's, else 0); unused without
   JointVector target_q;   ///< where the joints should be (clamped into the position limits)
   JointVector target_qd;  ///< how fast the target moves (clamped, see OnlineStepOptions)
   double dt_s = 0.0;      ///< cycle time, s (> 0, at most OnlineStepOptions::max_dt_factor × the
@@ -58,8 +59,14 @@ struct OnlineStepOptions {
 };
 
 /// The online step for one chain's limits. Holds the limits (copied once) and the last output,
-/// nothing else; update() never allocates and never throws. Jerk limits (MotionLimits::jerk) are
-/// not applied yet: accelerations may switch between ±amax from one cycle to the next.
+/// nothing else; update() never allocates and never throws. Without jerk limits accelerations
+/// may switch between ±amax from one cycle to the next. With jerk limits (MotionLimits::jerk
+/// non-empty) each output's acceleration is within jerk·dt of the input's (the acceleration ramps
+/// linearly over the cycle), chosen nearest the jerk-free step's acceleration such that the joint
+/// can still, with a jerk-limited ramp, bring its acceleration to 0 before its velocity limit and
+/// come to rest before its position limits; the braking distance is that of the jerk-limited
+/// profile. This is a safety filter around the jerk-free step, not a jerk-time-optimal profile:
+/// near a target it may overshoot a little and settle over a few ramps.
 class OnlineStep {
  public:
   /// nominal_dt_s: the control period, s (> 0). Throws std::invalid_argument for a non-positive
@@ -75,6 +82,10 @@ class OnlineStep {
   /// Decelerates from (q, qd) at full braking within the limits for dt_s (nominal when not
   /// finite / positive). Never fails.
   void hold(const JointVector& q, const JointVector& qd, double dt_s, OnlineOutput* output);
+  /// The same from the acceleration qdd (with jerk limits the braking ramps from it; without
+  /// them qdd is ignored).
+  void hold(const JointVector& q, const JointVector& qd, const JointVector& qdd, double dt_s,
+            OnlineOutput* output);
 
   /// True when (q, qd) is within the limits and every joint can still brake before its position
   /// limits under this step's discretisation (up to 1e-9 rad of accumulated round-off): the
@@ -86,6 +97,7 @@ class OnlineStep {
   void make_safe(JointVector* q, JointVector* qd) const;
 
   int dof() const { return dof_; }
+  bool jerk_limited() const { return jerk_limited_; }
   double nominal_dt() const { return nominal_dt_; }
 
  private:
@@ -99,6 +111,11 @@ class OnlineStep {
                                         double dt) const;
   bool joint_safe(int i, double q, double v, double slack) const;
   double braking_distance(int i, double speed) const;
+  // Jerk limits: the farthest travel toward the sign of v from (v, a) to rest, jerk-limited.
+  double jerk_stop_distance(int i, double v, double a) const;
+  JointState jerk_joint(int i, double q0, double v0, double a0, double a_wanted,
+                        double dt) const;
+  bool jerk_safe(int i, double q, double v, double a, double slack) const;
   double clamp_dt(double dt) const;
 
   int dof_ = 0;
@@ -106,7 +123,9 @@ class OnlineStep {
   double max_dt_ = 0.0;
   OnlineStepOptions options_;
   std::array<double, kMaxDof> lower_{}, upper_{}, vmax_{}, amax_{}, margin_{};
-  JointVector last_q_, last_qd_;
+  std::array<double, kMaxDof> jmax_{}, jerk_margin_{};
+  bool jerk_limited_ = false;
+  JointVector last_q_, last_qd_, last_qdd_;
   bool has_last_ = false;
 };
 
