@@ -57,9 +57,23 @@ VehicleStateSample weaving_vehicle(double t) {
   return s;
 }
 
+// A vehicle 3.5 m before the grasp point approaching at 0.4 m/s whose navigation jumps 0.2 m
+// sideways at 3 s: the filter restarts and the controller re-plans.
+VehicleStateSample jumping_vehicle(double t) {
+  SimulatedVehicle v;
+  v.s0_m = servo_nominal().s_m - 3.5;
+  v.approach_speed_mps = 0.4;
+  v.drift_from_s = 1e300;
+  v.u0_m = t >= 3.0 ? -0.2 : 0.0;
+  return v.sample(t);
+}
+
 // Runs PREPARATION to SERVOING, then `ticks` servo ticks; each tick's own duration into *times.
+// wait_for_replans: after each tick, let a re-plan finish (simulated time outruns Ipopt).
 void run_servoing(DockingController& controller, int ticks, std::vector<double>* times_us,
-                  long long* allocations) {
+                  long long* allocations,
+                  VehicleStateSample (*vehicle)(double) = weaving_vehicle,
+                  bool wait_for_replans = false) {
   JointStateSample joints;
   joints.q = solver::JointVector::Map(servo_nominal().q.data(), 5);
   joints.q[1] += 0.1;
@@ -71,7 +85,7 @@ void run_servoing(DockingController& controller, int ticks, std::vector<double>*
   int k = 0;
   const auto tick = [&](bool measure) {
     const double now = k * kDt;
-    if (k % 10 == 0) controller.offer_vehicle_state(weaving_vehicle(now), now);
+    if (k % 10 == 0) controller.offer_vehicle_state(vehicle(now), now);
     joints.stamp_s = now;
     if (k > 0) controller.offer_joint_state(joints, now);
     const auto t0 = std::chrono::steady_clock::now();
@@ -85,6 +99,7 @@ void run_servoing(DockingController& controller, int ticks, std::vector<double>*
     joints.q = sp.q;
     joints.qd = sp.qd;
     ++k;
+    while (wait_for_replans && controller.replan_solving()) std::this_thread::yield();
     return r.phase;
   };
   while (tick(false) != Phase::kServoing && k < 2000) {
@@ -112,6 +127,22 @@ TEST(DockingTick, ServoingAllocatesNothing) {
   long long allocations = -1;
   run_servoing(controller, 2000, nullptr, &allocations);
   EXPECT_EQ(allocations, 0);
+}
+
+// Requesting a re-plan, picking it up and tracking it allocate nothing on the tick either (the
+// worker allocates its plan; the counter counts the tick's thread only).
+TEST(DockingTick, ReplanningAllocatesNothingInTheTick) {
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});
+  long long allocations = -1;
+  run_servoing(controller, 500, nullptr, &allocations, jumping_vehicle, true);
+  const StatusSnapshot status = controller.status();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GE(status.replans_requested, 1u);
+  EXPECT_GE(status.replans, 1u);  // picked up and tracked
+  EXPECT_EQ(status.replans + status.replans_dropped, status.replans_requested)
+      << status.last_replan_drop;
+  std::cout << "re-plans " << status.replans << " picked up, " << status.replans_dropped
+            << " dropped (" << status.last_replan_drop << ")\n";
 }
 
 TEST(DockingTick, DISABLED_MeasureServoingTickTime) {
