@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
@@ -47,6 +48,13 @@ void validate(const ControllerOptions& o) {
               o.lateral_speed_margin < 1.0,
           "lateral_speed_margin", o.lateral_speed_margin, "must be in [0, 1)");
   positive(o.max_capture_time_s, "max_capture_time_s");
+  non_negative(o.lateral_speed_sigmas, "lateral_speed_sigmas");
+  non_negative(o.max_drift_std_m, "max_drift_std_m");
+  require(std::isfinite(o.innovation_blend_s), "innovation_blend_s", o.innovation_blend_s,
+          "must be finite");
+  positive(o.replan_agreement_m, "replan_agreement_m");
+  positive(o.replan_max_age_s, "replan_max_age_s");
+  non_negative(o.replan_interval_s, "replan_interval_s");
   require(o.ik_failure_ticks >= 1, "ik_failure_ticks", o.ik_failure_ticks, "must be >= 1");
   require(std::isfinite(o.target_velocity_smoothing) && o.target_velocity_smoothing > 0.0 &&
               o.target_velocity_smoothing <= 1.0,
@@ -96,9 +104,31 @@ struct DockingController::RunSetup {
   double s_nominal_m = 0.0;
 };
 
+struct DockingController::ReplanRequest {
+  std::uint64_t id = 0;
+  std::uint64_t epoch = 0;  // phase_entries_ when requested
+  double t0_s = 0.0;        // the tick's now: the plan's t = 0
+  solver::JointVector q0, v0;
+  solver::VehicleMotion vehicle;
+  double horizon_s = 0.0;
+};
+
+struct DockingController::Replan {
+  std::uint64_t id = 0;
+  std::uint64_t epoch = 0;
+  double t0_s = 0.0;
+  bool ok = false;
+  std::string message;
+  solver::JointTrajectory trajectory;
+  double T_s = 0.0;
+  Eigen::Vector3d p_dock_m = Eigen::Vector3d::Zero();
+  double solve_ms = 0.0;
+};
+
 struct DockingController::PendingSample {
   VehicleStateSample sample;
   double receive_time_s = 0.0;
+  int source_slot = -1;  // in rates_
 };
 
 struct DockingController::Preparation {
@@ -145,6 +175,15 @@ DockingController::DockingController(const solver::KinematicChain& chain, const 
   shared_commanded_q_ = solver::JointVector::Zero(n);
   reason_ = "not started";
   preparation_ = std::make_unique<Preparation>();
+  replan_request_ = std::make_unique<ReplanRequest>();
+  replan_request_->q0 = replan_request_->v0 = solver::JointVector::Zero(n);
+  replan_ = std::make_unique<Replan>();
+  // Last: the worker reads the members above.
+  if (options_.replan) replan_thread_ = std::thread(&DockingController::replan_worker, this);
+}
+
+bool DockingController::replan_solving() const {
+  return replan_busy_.load(std::memory_order_acquire);
 }
 
 bool DockingController::preparation_solving() const {
@@ -152,6 +191,12 @@ bool DockingController::preparation_solving() const {
 }
 
 DockingController::~DockingController() {
+  {
+    const std::lock_guard lock(replan_request_mutex_);
+    replan_stop_ = true;
+  }
+  replan_cv_.notify_one();
+  if (replan_thread_.joinable()) replan_thread_.join();
   const std::lock_guard worker_lock(worker_mutex_);
   if (worker_.joinable()) worker_.join();
 }
@@ -177,8 +222,32 @@ IntakeResult DockingController::offer_vehicle_state(const VehicleStateSample& sa
     --pending_count_;
     ++pending_dropped_;
   }
+  // The source's rate: the running mean of its stamp differences (weight 0.2: a few fixes).
+  int slot = -1;
+  for (int k = 0; k < rate_count_; ++k) {
+    if (std::strncmp(rates_[k].name.data(), checked.source.c_str(), rates_[k].name.size() - 1) ==
+        0) {
+      slot = k;
+    }
+  }
+  if (slot < 0 && rate_count_ < kMaxRateSources) {
+    slot = rate_count_++;
+    std::snprintf(rates_[slot].name.data(), rates_[slot].name.size(), "%s", checked.source.c_str());
+  }
+  if (slot >= 0) {
+    SourceRate& r = rates_[slot];
+    const double latency = std::isfinite(receive_time_s) ? std::max(0.0, receive_time_s - checked.stamp_s) : 0.0;
+    if (r.count >= 1) {
+      const double period = checked.stamp_s - r.last_stamp_s;
+      r.period_s = r.count == 1 ? period : r.period_s + 0.2 * (period - r.period_s);
+    }
+    r.latency_s = r.count == 0 ? latency : r.latency_s + 0.2 * (latency - r.latency_s);
+    r.last_stamp_s = checked.stamp_s;
+    ++r.count;
+  }
   pending_[pending_count_].sample = checked;
   pending_[pending_count_].receive_time_s = receive_time_s;
+  pending_[pending_count_].source_slot = slot;
   ++pending_count_;
   newest_state_stamp_ = std::max(newest_state_stamp_, checked.stamp_s);
   return result;
@@ -328,6 +397,56 @@ void DockingController::run_preparation(std::uint64_t run, solver::JointVector q
   worker_busy_.store(false, std::memory_order_release);
 }
 
+// The re-plan worker: waits for a request, solves the interception from the commanded state the
+// tick handed over, publishes the result. Its InterceptionPlanner lives on this thread only.
+void DockingController::replan_worker() {
+  std::optional<solver::InterceptionPlanner> planner;
+  ReplanRequest request;
+  for (;;) {
+    {
+      std::unique_lock lock(replan_request_mutex_);
+      replan_cv_.wait(lock, [&] { return replan_stop_ || replan_request_pending_; });
+      if (replan_stop_) return;
+      request = *replan_request_;
+      replan_request_pending_ = false;
+    }
+    auto result = std::make_unique<Replan>();
+    Replan& out = *result;
+    out.id = request.id;
+    out.epoch = request.epoch;
+    out.t0_s = request.t0_s;
+    try {
+      if (!planner) planner.emplace(chain_, options_.interception);
+      solver::InterceptionInput in;
+      in.q0 = request.q0;
+      in.v0 = request.v0;
+      in.vehicle = request.vehicle;
+      in.horizon_s = request.horizon_s;
+      solver::InterceptionOutput plan;
+      if (planner->plan(in, &plan) == solver::MotionResult::kOk) {
+        out.trajectory = std::move(plan.trajectory);
+        out.T_s = plan.T_s;
+        out.p_dock_m = plan.p_dock_m;
+        out.ok = true;
+      } else {
+        out.message = plan.message;
+      }
+      out.solve_ms = plan.solve_ms;
+    } catch (const std::exception& e) {
+      out.message = e.what();
+    }
+    std::unique_ptr<Replan> retired;
+    {
+      const std::lock_guard lock(replan_result_mutex_);
+      retired = std::move(replan_retired_);
+      replan_retired_ = std::move(replan_published_);
+      replan_published_ = std::move(result);
+    }
+    retired.reset();
+    replan_busy_.store(false, std::memory_order_release);
+  }
+}
+
 // ---- the tick ---------------------------------------------------------------------------------
 
 TickResult DockingController::tick(double now_s, Setpoint* out) {
@@ -365,7 +484,10 @@ void DockingController::drain_inputs() {
       drained_[k].sample.covariance = pending_[k].sample.covariance;
       drained_[k].sample.has_velocity = pending_[k].sample.has_velocity;
       drained_[k].receive_time_s = pending_[k].receive_time_s;
+      drained_[k].source_slot = pending_[k].source_slot;
     }
+    tick_rates_ = rates_;
+    tick_rate_count_ = rate_count_;
     pending_count_ = 0;
     joint_copy_valid_ = has_joint_state_;
     if (has_joint_state_) {
@@ -377,12 +499,15 @@ void DockingController::drain_inputs() {
     shared_started_ = started_;
   }
   for (int k = 0; k < drained_count_; ++k) {
-    estimator_.update(drained_[k].sample, drained_[k].receive_time_s);
+    const EstimatorUpdate u = estimator_.update(drained_[k].sample, drained_[k].receive_time_s);
+    if (u == EstimatorUpdate::kUpdated) updated_source_ = drained_[k].source_slot;
   }
 }
 
 void DockingController::enter_phase(Phase phase, double now_s) {
   phase_t0_ = now_s;
+  ++phase_entries_;  // a re-plan in flight now arrives stale
+  replan_active_ = false;
   switch (phase) {
     case Phase::kPreparation:
       preparation_picked_ = false;
@@ -394,6 +519,9 @@ void DockingController::enter_phase(Phase phase, double now_s) {
       target_s_ = run_->s_nominal_m;
       ik_failures_ = 0;
       capture_held_s_ = 0.0;
+      grace_t0_ = now_s;
+      seen_restarts_ = estimator_.restarts();
+      smoothed_valid_ = false;  // the blend starts from the filter's estimate
       break;
     case Phase::kFallback:
       fallback_stage_ = FallbackStage::kHolding;
@@ -469,15 +597,23 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   const RunSetup& run = *run_;
   const double state_age = now_s - estimator_.stamp();
   if (!estimator_.initialised() || state_age > options_.state_timeout_s) {
-    set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)",
-               estimator_.initialised() ? state_age : INFINITY, options_.state_timeout_s);
+    stale_detail(estimator_.initialised() ? state_age : INFINITY);
     return PhaseEvent::kVehicleStateStale;
   }
-  const VehicleEstimate estimate = estimator_.predict(now_s);
+  blend_estimate(now_s);
+  const VehicleEstimate& estimate = estimate_;
   const DirectionAnalysis& direction =
       analysis_.directions[static_cast<std::size_t>(run.direction_index)];
   prediction_ = predict_path(estimate, *run.direction, p_DR_, target_s_, estimate.latency_s,
-                             direction, {options_.max_capture_time_s, 0.02});
+                             direction,
+                             {options_.max_capture_time_s, 0.02, options_.max_drift_std_m});
+  // The safety check judges the filter's own velocity, not the blended one: blending must not
+  // delay a fallback by up to a fix period.
+  {
+    const solver::ApproachDirection& d = *run.direction;
+    const Eigen::Vector3d v = estimator_velocity_;
+    prediction_.lateral_speed_mps = std::hypot(d.h().dot(v), d.w().dot(v));
+  }
   const PathPrediction& p = prediction_;
   if (!p.current.in_guaranteed_region) {
     set_detail("path (u, v) = (%.3f, %.3f) m, m(P) = %.3f m/s", p.u_m, p.v_m, p.current.metric_mps);
@@ -485,8 +621,11 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   }
   // The first fix of a position-only source says nothing about velocity: judge from the second.
   const double allowed = (1.0 - options_.lateral_speed_margin) * p.current.metric_mps;
-  if (estimator_.updates() >= 1 && p.lateral_speed_mps > allowed) {
-    set_detail("%.3f m/s > (1 - margin) m(P) = %.3f m/s, m(P) = %.3f m/s", p.lateral_speed_mps,
+  const double confident =
+      p.lateral_speed_mps - options_.lateral_speed_sigmas * p.lateral_speed_std_mps;
+  if (estimator_.updates() >= 1 && confident > allowed) {
+    set_detail("%.3f m/s (%.3f m/s less %.1f sigma) > (1 - margin) m(P) = %.3f m/s, m(P) = "
+               "%.3f m/s", confident, p.lateral_speed_mps, options_.lateral_speed_sigmas,
                allowed, p.current.metric_mps);
     return PhaseEvent::kLateralSpeedExceeded;
   }
@@ -498,10 +637,75 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   return std::nullopt;
 }
 
+// The staleness reason; when even the promptest source cannot meet the timeout (its period plus
+// its latency exceed it), say so and what to raise: a 1 Hz USBL alone never meets 0.5 s.
+void DockingController::stale_detail(double state_age_s) {
+  int best = -1;
+  for (int k = 0; k < tick_rate_count_; ++k) {
+    const SourceRate& r = tick_rates_[k];
+    if (r.count < 2) continue;
+    if (best < 0 || r.period_s + r.latency_s <
+                        tick_rates_[best].period_s + tick_rates_[best].latency_s) {
+      best = k;
+    }
+  }
+  if (best >= 0) {
+    const SourceRate& r = tick_rates_[best];
+    const double needed = r.period_s + r.latency_s;
+    if (needed > options_.state_timeout_s) {
+      set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f); source '%s' arrives "
+                 "every %.2f s, %.2f s late: raise --state-timeout above its period + latency, "
+                 "%.2f s",
+                 state_age_s, options_.state_timeout_s, r.name.data(), r.period_s, r.latency_s,
+                 needed);
+      return;
+    }
+  }
+  set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)", state_age_s,
+             options_.state_timeout_s);
+}
+
+// estimate_ = the filter's estimate at now, with the innovation of its latest update blended in
+// over the source's period: between the fixes of a slow source the predicted path then moves
+// smoothly from where it was toward where the filter says, instead of jumping at each fix.
+void DockingController::blend_estimate(double now_s) {
+  estimate_ = estimator_.predict(now_s);
+  estimator_velocity_ = estimate_.v_mps;
+  const bool restarted = estimator_.restarts() != seen_restarts_;
+  const std::uint64_t updates = estimator_.updates();
+  if (options_.innovation_blend_s == 0.0 || !smoothed_valid_ || restarted) {
+    blend_p_.setZero();
+    blend_v_.setZero();
+    blend_s_ = 0.0;
+  } else if (updates != seen_updates_) {
+    double period = options_.innovation_blend_s;
+    if (period < 0.0) {
+      period = updated_source_ >= 0 && tick_rates_[updated_source_].count >= 2
+                   ? std::min(2.0, tick_rates_[updated_source_].period_s)
+                   : 0.0;
+    }
+    // The offset of where the blended estimate was heading from the new one, faded out from now.
+    const Eigen::Vector3d p_was = smoothed_p_ + smoothed_v_ * (now_s - smoothed_t_);
+    blend_p_ = p_was - estimate_.p_m;
+    blend_v_ = smoothed_v_ - estimate_.v_mps;
+    blend_t0_ = now_s;
+    blend_s_ = std::max(0.0, period);
+  }
+  seen_updates_ = updates;
+  const double w = blend_s_ > 0.0 ? std::max(0.0, 1.0 - (now_s - blend_t0_) / blend_s_) : 0.0;
+  estimate_.p_m += w * blend_p_;
+  estimate_.v_mps += w * blend_v_;
+  smoothed_p_ = estimate_.p_m;
+  smoothed_v_ = estimate_.v_mps;
+  smoothed_t_ = now_s;
+  smoothed_valid_ = true;
+}
+
 // Warm IK on the predicted path: from the current target (continues its branch), else from the
 // commanded joints (the branch nearest the arm). Keeps the last target through a few failures.
 std::optional<PhaseEvent> DockingController::update_target(const solver::ApproachPath& path,
                                                            double dt) {
+  target_jumped_ = false;
   std::optional<solver::DockingPose> pose = poses_.solve_fast(path, target_q_);
   if (!pose) pose = poses_.solve_fast(path, cmd_q_);
   if (!pose) {
@@ -520,6 +724,7 @@ std::optional<PhaseEvent> DockingController::update_target(const solver::Approac
     target_qd_ = (1.0 - a) * target_qd_ + a * rate;
   } else {
     target_qd_.setZero();
+    target_jumped_ = true;
   }
   target_q_ = pose->q;
   target_s_ = pose->s_m;
@@ -535,8 +740,16 @@ std::optional<PhaseEvent> DockingController::judge_tracking(Phase phase,
   const Eigen::Vector3d tcp = chain_.tip_pose(q_arm.data()).p_RT;
   tracking_error_m_ = (tcp - path.point(target_s_)).norm();
   const bool bound_applies =
-      phase == Phase::kDocking || now_s - phase_t0_ >= options_.tracking_error_grace_s;
-  if (bound_applies && tracking_error_m_ > tracking_bound_m_) {
+      phase == Phase::kDocking || now_s - grace_t0_ >= options_.tracking_error_grace_s;
+  if (replan_active_) {
+    // A plan arrives at the grasp point only when the vehicle does: until it ends the arm is
+    // judged against the plan (a stalled arm leaves it), not against the grasp point.
+    const double plan_error = (tcp - chain_.tip_pose(replan_q_.data()).p_RT).norm();
+    if (bound_applies && plan_error > tracking_bound_m_) {
+      set_detail("%.3f m from the re-plan's TCP > bound %.3f m", plan_error, tracking_bound_m_);
+      return PhaseEvent::kTrackingErrorExceeded;
+    }
+  } else if (bound_applies && tracking_error_m_ > tracking_bound_m_) {
     set_detail("%.3f m > bound %.3f m", tracking_error_m_, tracking_bound_m_);
     return PhaseEvent::kTrackingErrorExceeded;
   }
@@ -563,12 +776,125 @@ std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double n
   }
   const solver::ApproachPath path(*run_->direction, prediction_.predicted_u_m,
                                   prediction_.predicted_v_m, p_DR_);
+  // A restart of the filter is a real jump of the vehicle (consecutive fixes beyond the gate).
+  const bool restarted = estimator_.restarts() != seen_restarts_;
+  seen_restarts_ = estimator_.restarts();
   if (const auto event = update_target(path, dt)) {
     hold(dt);
     return event;
   }
-  step_toward(target_q_, target_qd_, dt);
+  if (phase == Phase::kServoing) {
+    if (restarted) {
+      // The arm cannot be on the new path at once, as on entering SERVOING: the tracking-error
+      // bound waits its grace again (a stalled arm is still caught once it has passed).
+      grace_t0_ = now_s;
+      maybe_request_replan(now_s, "the filter restarted");
+    } else if (target_jumped_ && time_to_reach() > prediction_.time_to_capture_s) {
+      maybe_request_replan(now_s, "the IK target jumped beyond the online step's reach");
+    }
+  }
+  pick_up_replan(now_s);
+  if (!track_replan(now_s, dt)) step_toward(target_q_, target_qd_, dt);
   return judge_tracking(phase, path, now_s, dt);
+}
+
+// The slowest joint's least time from the commanded state to rest on the IK target, s.
+double DockingController::time_to_reach() const {
+  double t = 0.0;
+  for (int i = 0; i < chain_.dof(); ++i) {
+    t = std::max(t, solver::minimum_joint_time(cmd_q_[i], cmd_qd_[i], target_q_[i],
+                                               limits_.velocity[i], limits_.acceleration[i]));
+  }
+  return t;
+}
+
+void DockingController::maybe_request_replan(double now_s, const char* why) {
+  if (!options_.replan || replan_busy_.load(std::memory_order_acquire)) return;
+  if (now_s - replan_requested_at_ < options_.replan_interval_s) return;
+  // The interception parametrises the vehicle's path by its velocity: a still vehicle has none.
+  if (!(estimate_.v_mps.norm() > 1e-3)) return;
+  {
+    const std::lock_guard lock(replan_request_mutex_);
+    ReplanRequest& r = *replan_request_;
+    r.id = ++replan_next_id_;
+    r.epoch = phase_entries_;
+    r.t0_s = now_s;
+    r.q0 = cmd_q_;
+    r.v0 = cmd_qd_;
+    r.vehicle.p0_m = estimate_.p_m;  // the body origin is the grasp point
+    r.vehicle.v_mps = estimate_.v_mps;
+    r.vehicle.R_DG = run_->direction->R_DG(analysis_.study.vehicle_roll_rad);
+    r.horizon_s = options_.max_capture_time_s;
+    replan_request_pending_ = true;
+  }
+  replan_busy_.store(true, std::memory_order_release);
+  replan_cv_.notify_one();
+  replan_awaited_ = replan_next_id_;
+  replan_requested_at_ = now_s;
+  replan_cause_ = why;
+  ++replans_requested_;
+}
+
+template <typename... Args>
+void DockingController::drop_replan(const char* pattern, Args... args) {
+  std::snprintf(replan_drop_.data(), replan_drop_.size(), pattern, args...);
+  replan_active_ = false;
+  ++replans_dropped_;
+}
+
+// Takes the awaited plan when the worker has published it; drops it when it failed, belongs to
+// an earlier phase, or comes too late to follow.
+void DockingController::pick_up_replan(double now_s) {
+  if (replan_awaited_ == 0) return;
+  {
+    const std::lock_guard lock(replan_result_mutex_);
+    if (!replan_published_ || replan_published_->id != replan_awaited_) return;
+    std::swap(replan_, replan_published_);
+  }
+  replan_awaited_ = 0;
+  const Replan& p = *replan_;
+  const double age = now_s - p.t0_s;
+  if (!p.ok) {
+    drop_replan("failed: %s", p.message.c_str());
+  } else if (p.epoch != phase_entries_) {
+    drop_replan("stale: requested in an earlier phase (picked up %.3f s later)", age);
+  } else if (age > options_.replan_max_age_s) {
+    drop_replan("stale: picked up %.3f s after its request (replan_max_age_s = %.3f)", age,
+                options_.replan_max_age_s);
+  } else if (age >= p.trajectory.duration()) {
+    drop_replan("stale: its %.3f s trajectory ended before the pick-up %.3f s later",
+                p.trajectory.duration(), age);
+  } else {
+    replan_active_ = true;
+    ++replans_;
+  }
+}
+
+// One step along the active plan (the online step toward its state now, as in PREPARATION);
+// false when there is none, it has ended, or it no longer agrees with the prediction.
+bool DockingController::track_replan(double now_s, double dt) {
+  if (!replan_active_) return false;
+  const Replan& p = *replan_;
+  // Where the prediction puts the vehicle when the plan intercepts it, against the plan's point.
+  const Eigen::Vector3d predicted = estimate_.p_m + estimate_.v_mps * (p.t0_s + p.T_s - now_s);
+  const Eigen::Vector3d off = predicted - p.p_dock_m;
+  const solver::ApproachDirection& d = *run_->direction;
+  const double lateral = std::hypot(d.h().dot(off), d.w().dot(off));
+  if (lateral > options_.replan_agreement_m) {
+    drop_replan("disagrees: the prediction is %.3f m from its interception point "
+                "(replan_agreement_m = %.3f)", lateral, options_.replan_agreement_m);
+    return false;
+  }
+  const double t = now_s - p.t0_s;
+  if (t >= p.trajectory.duration()) {
+    replan_active_ = false;  // done: the arm is at the docking pose; servo on from there
+    return false;
+  }
+  solver::JointVector qd(chain_.dof());
+  replan_q_.resize(chain_.dof());
+  p.trajectory.sample(t, replan_q_.data(), qd.data(), nullptr);
+  step_toward(replan_q_, qd, dt);
+  return true;
 }
 
 void DockingController::tick_fallback(double dt, bool joints_stale) {
@@ -687,6 +1013,11 @@ void DockingController::publish_status() {
   s.time_to_capture_s = prediction_.time_to_capture_s;
   s.distance_to_grasp_m = prediction_.distance_to_grasp_m;
   s.gated_samples = estimator_.gated();
+  s.replans_requested = replans_requested_;
+  s.replans = replans_;
+  s.replans_dropped = replans_dropped_;
+  status_replan_drop_ = replan_drop_;
+  status_replan_cause_ = replan_cause_;
   if (run_ && run_->direction_index >= 0) {
     const StudyDirection& d = analysis_.directions[static_cast<std::size_t>(run_->direction_index)].direction;
     s.heading_rad = d.heading_deg * std::numbers::pi / 180.0;
@@ -700,6 +1031,8 @@ StatusSnapshot DockingController::status() const {
   {
     const std::lock_guard lock(status_mutex_);
     s = status_numbers_;
+    s.last_replan_drop = status_replan_drop_.data();
+    s.last_replan_cause = status_replan_cause_;
   }
   {
     const std::lock_guard lock(command_mutex_);

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -25,6 +26,7 @@
 #include "dockplan/solver/ik/docking_pose.hpp"
 #include "dockplan/solver/kinematics/approach_geometry.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
+#include "dockplan/solver/motion/interception.hpp"
 #include "dockplan/solver/motion/joint_trajectory.hpp"
 #include "dockplan/solver/motion/online_step.hpp"
 #include "dockplan/solver/motion/preparation_motion.hpp"
@@ -59,11 +61,26 @@ struct ControllerOptions {
   /// FALLBACK when the estimated lateral speed exceeds (1 − margin)·m(P) of the current path
   /// [0.1]. m(P) is the acceleration-aware metric (see DockingController).
   double lateral_speed_margin = 0.1;
+  /// ... judged on the estimate less this many standard deviations of it (the filter's velocity
+  /// covariance) [1]: a fallback needs the speed to exceed the metric with some confidence. A
+  /// position-only 1 Hz source's velocity is uncertain by ~0.05 m/s, and its noise alone would
+  /// otherwise trip the check; a DVL-INS's ~0.01 m/s barely delays it. 0: the estimate itself.
+  double lateral_speed_sigmas = 1.0;
   /// Upper bound of the predicted time to capture, s [10].
   double max_capture_time_s = 10.0;
+  /// The drift is extrapolated toward capture only as far as its 1σ (from the filter's velocity
+  /// covariance) stays below this, m [0.05] (PredictionOptions::max_drift_std_m; 0: the whole
+  /// horizon). A DVL-INS's drift is known to ~0.01 m/s and is extrapolated the whole way; a
+  /// 1 Hz USBL's ~0.07 m/s only ~0.7 s: the arm then follows the path the vehicle is on.
+  double max_drift_std_m = 0.05;
   /// Consecutive ticks without a docking pose on the predicted path before FALLBACK [10]
   /// (the arm keeps its last target meanwhile).
   int ik_failure_ticks = 10;
+  /// Each fix's innovation (the jump of the filter's position and velocity at an update) is
+  /// blended in linearly over this long, so the predicted path does not jump at every fix of a
+  /// slow source, s [-1: the measured period of the source that sent the fix, at most 2 s; 0:
+  /// no blending]. A restart of the filter (a real jump of the vehicle) is never blended.
+  double innovation_blend_s = -1.0;
   /// Weight of a new IK target's rate in the filtered target velocity fed to the online step
   /// [0.2]: the rate of successive IK solutions is noisy, its mean is the drift.
   double target_velocity_smoothing = 0.2;
@@ -75,6 +92,25 @@ struct ControllerOptions {
   EstimatorOptions estimator;
   /// The preparation motion (used when a clearance model is given).
   solver::PreparationOptions preparation;
+  /// Re-plan with Ipopt when the predicted docking pose jumps [true]: the filter restarted after
+  /// a real jump of the vehicle, or the new IK target jumped farther than the online step can
+  /// follow within the time to capture. The time-optimal interception (solver::
+  /// InterceptionPlanner) is solved on the controller's re-plan worker from the commanded state;
+  /// the tick keeps servoing meanwhile and tracks the finished plan while it agrees with the
+  /// prediction. false: the online step alone follows every jump.
+  bool replan = true;
+  /// A plan is tracked only while the point where it intercepts the vehicle (p(T)) lies within
+  /// this distance, in the projection plane, of where the current prediction puts the vehicle at
+  /// that time, m [0.05]; beyond it the plan is dropped and the online step servos on.
+  double replan_agreement_m = 0.05;
+  /// A finished plan picked up later than this after its request is stale and dropped, s [0.5]:
+  /// the arm has servoed on meanwhile and the plan starts from a state long gone.
+  double replan_max_age_s = 0.5;
+  /// Least time between two re-plan requests, s [0.5]: a vehicle jumping back and forth must not
+  /// keep the worker busy with plans that are dropped before they arrive.
+  double replan_interval_s = 0.5;
+  /// The interception solve of a re-plan. Its horizon is max_capture_time_s.
+  solver::InterceptionOptions interception;
 };
 
 /// The arm's measured joint state, chain order. qd may be empty (not measured).
@@ -117,6 +153,18 @@ struct StatusSnapshot {
   std::string last_rejection;          ///< the latest intake message ("" when none)
   std::uint64_t changes = 0;           ///< increments at every phase change
   std::uint64_t ticks = 0;
+  /// Re-plans (ControllerOptions::replan) handed to the worker since construction.
+  std::uint64_t replans_requested = 0;
+  /// Re-plans the tick picked up and started tracking.
+  std::uint64_t replans = 0;
+  /// Re-plans dropped: failed, stale on arrival, or no longer agreeing with the prediction.
+  std::uint64_t replans_dropped = 0;
+  /// Why the latest re-plan was dropped ("" when none), e.g. "stale: picked up 0.62 s after its
+  /// request (replan_max_age_s = 0.5)".
+  std::string last_replan_drop;
+  /// What started the latest re-plan ("" when none): "the filter restarted", or "the IK target
+  /// jumped beyond the online step's reach".
+  std::string last_replan_cause;
 };
 
 /// What one tick did.
@@ -173,6 +221,9 @@ class DockingController {
   /// The preparation solve started by the last START is still running (thread-safe). A simulator
   /// in simulated time waits for it to keep its runs deterministic; a service does not.
   bool preparation_solving() const;
+  /// A re-plan is being solved on the re-plan worker (thread-safe); a simulator in simulated time
+  /// may wait for it, as for preparation_solving().
+  bool replan_solving() const;
   const std::vector<std::string>& joint_names() const { return joint_names_; }
   /// The analysis the controller runs on (acceleration-aware, see the class comment).
   const Analysis& analysis() const { return analysis_; }
@@ -183,7 +234,20 @@ class DockingController {
   struct RunSetup;        // what START hands to the tick
   struct PendingSample;   // an accepted vehicle state waiting for the tick
   struct Preparation;     // the worker's result
+  struct ReplanRequest;   // what the tick asks the re-plan worker for
+  struct Replan;          // the re-plan worker's result
   enum class FallbackStage { kHolding, kRetreating };
+  // How often one navigation source's samples arrive, and how late: measured from their stamps.
+  struct SourceRate {
+    std::array<char, 32> name{};
+    double last_stamp_s = 0.0;
+    double period_s = 0.0;   // running mean of stamp differences
+    double latency_s = 0.0;  // running mean of receive − stamp
+    int count = 0;
+  };
+  static constexpr int kMaxRateSources = 8;
+  void blend_estimate(double now_s);
+  void stale_detail(double state_age_s);
 
   CommandOutcome command(PhaseEvent event, double now_s);
   CommandOutcome refuse(std::string message);
@@ -206,6 +270,13 @@ class DockingController {
   template <typename... Args>
   void set_detail(const char* pattern, Args... args);
   void publish_status();
+  void replan_worker();
+  void maybe_request_replan(double now_s, const char* why);
+  void pick_up_replan(double now_s);
+  bool track_replan(double now_s, double dt);
+  template <typename... Args>
+  void drop_replan(const char* pattern, Args... args);
+  double time_to_reach() const;
 
   const solver::KinematicChain& chain_;
   const solver::ClearanceModel* clearance_;
@@ -231,6 +302,8 @@ class DockingController {
   double newest_state_stamp_ = -1e300;
   JointStateSample joint_state_;
   bool has_joint_state_ = false;
+  std::array<SourceRate, kMaxRateSources> rates_{};  // per navigation source, measured
+  int rate_count_ = 0;
   solver::JointVector shared_commanded_q_;
   bool shared_started_ = false;
 
@@ -238,7 +311,7 @@ class DockingController {
   mutable std::mutex command_mutex_;
   Phase phase_ = Phase::kIdle;
   const char* reason_ = "";
-  std::array<char, 160> detail_{};
+  std::array<char, 256> detail_{};
   std::uint64_t changes_ = 0;
   std::uint64_t command_epoch_ = 0;
   std::unique_ptr<RunSetup> setup_;
@@ -253,6 +326,23 @@ class DockingController {
   std::mutex preparation_mutex_;
   std::unique_ptr<Preparation> published_;
   std::unique_ptr<Preparation> retired_;
+
+  // The re-plan worker: one thread for the controller's life, owning its InterceptionPlanner
+  // (Ipopt objects are per thread; the solver serialises the solves themselves on the project's
+  // Ipopt mutex). The tick writes *replan_request_ under replan_request_mutex_ (a copy of fixed-
+  // size vectors) and notifies; the worker copies it out and solves without the lock. Results go
+  // back as the preparation's do: replan_published_ is swapped with the tick's replan_, the worker
+  // frees what comes back.
+  std::thread replan_thread_;
+  std::mutex replan_request_mutex_;
+  std::condition_variable replan_cv_;
+  std::unique_ptr<ReplanRequest> replan_request_;
+  bool replan_request_pending_ = false;
+  bool replan_stop_ = false;
+  std::atomic<bool> replan_busy_{false};
+  std::mutex replan_result_mutex_;
+  std::unique_ptr<Replan> replan_published_;
+  std::unique_ptr<Replan> replan_retired_;
 
   // Tick thread only.
   std::unique_ptr<RunSetup> run_;
@@ -283,11 +373,39 @@ class DockingController {
   PathPrediction prediction_;
   double tracking_error_m_ = 0.0;
   bool tracking_ = false;
-  std::array<char, 160> pending_detail_{};  // the numbers behind this tick's event
+  std::array<char, 256> pending_detail_{};  // the numbers behind this tick's event
+  // Innovation blending (ControllerOptions::innovation_blend_s).
+  std::uint64_t seen_updates_ = 0;
+  bool smoothed_valid_ = false;
+  double smoothed_t_ = 0.0;
+  Eigen::Vector3d smoothed_p_ = Eigen::Vector3d::Zero(), smoothed_v_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d blend_p_ = Eigen::Vector3d::Zero(), blend_v_ = Eigen::Vector3d::Zero();
+  double blend_t0_ = 0.0, blend_s_ = 0.0;
+  Eigen::Vector3d estimator_velocity_ = Eigen::Vector3d::Zero();  // unblended, for the check
+  int updated_source_ = -1;  // source slot of the newest sample the filter took this tick
+  std::array<SourceRate, kMaxRateSources> tick_rates_{};  // copied from rates_ at each drain
+  int tick_rate_count_ = 0;
+  // re-plans
+  std::unique_ptr<Replan> replan_;  // the plan the tick tracks (tick-owned)
+  bool replan_active_ = false;
+  solver::JointVector replan_q_;  // the active plan's positions this tick
+  std::uint64_t replan_awaited_ = 0;  // id of the request in flight (0: none)
+  std::uint64_t replan_next_id_ = 0;
+  double replan_requested_at_ = -1e300;
+  std::uint64_t seen_restarts_ = 0;
+  double grace_t0_ = 0.0;  // the tracking-error grace runs from here (SERVOING, or a jump)
+  std::uint64_t replans_requested_ = 0, replans_ = 0, replans_dropped_ = 0;
+  std::array<char, 160> replan_drop_{};
+  const char* replan_cause_ = "";  // a string literal
+  std::uint64_t phase_entries_ = 0;  // a re-plan belongs to the phase entry that requested it
+  bool target_jumped_ = false;  // the latest IK target moved faster than a joint can
+  VehicleEstimate estimate_;    // this tick's estimate, extrapolated to now
 
   // Status for status(): written by the tick under status_mutex_.
   mutable std::mutex status_mutex_;
   StatusSnapshot status_numbers_;
+  std::array<char, 160> status_replan_drop_{};
+  const char* status_replan_cause_ = "";
 };
 
 }  // namespace dockplan::planner::docking
