@@ -3,6 +3,11 @@
 # (dockplan::msg::dds_::PlanRequest_), -cs keeps fastddsgen 2.3 from matching IDL keywords
 # case-insensitively. Folders follow ROS 2 packages (<package>/msg/<Type>.idl) so #include paths
 # and generated header paths are the ones ROS 2 users expect.
+#
+# The same types in ROS 2's DDS-level layout (module dds_, trailing underscore) go to
+# build/idl/dds/<package>/msg/<Type>.idl: the IDL a third-party DDS program (Cyclone's idlc, RTI's
+# rtiddsgen, OpenDDS, plain fastddsgen) compiles as-is to register exactly the type names the
+# service registers (README "Plans over DDS"). DOCKPLAN_DDS_IDL_DIR names that folder.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(idl_types
@@ -59,6 +64,23 @@ foreach(type ${idl_types})
     VERBATIM)
   list(APPEND idl_sources ${out_dir}/${type_name}.cxx ${out_dir}/${type_name}PubSubTypes.cxx)
 endforeach()
+
+set(dds_idl_dir ${CMAKE_CURRENT_BINARY_DIR}/dds)
+set(DOCKPLAN_DDS_IDL_DIR ${dds_idl_dir} CACHE INTERNAL "ROS 2 DDS-level IDL for other vendors")
+set(dds_idl_files)
+foreach(type ${idl_types})
+  set(out ${dds_idl_dir}/${type}.idl)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/${type}.idl -DOUT=${out} -DREL=${type}.idl
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/dds_layout.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${type}.idl ${CMAKE_CURRENT_SOURCE_DIR}/cmake/dds_layout.cmake
+    COMMENT "DDS-level ${type}.idl"
+    VERBATIM)
+  list(APPEND dds_idl_files ${out})
+endforeach()
+set(DOCKPLAN_DDS_IDL_FILES ${dds_idl_files} CACHE INTERNAL "")
+add_custom_target(dockplan_dds_idl ALL DEPENDS ${dds_idl_files})
 
 # Generated code is not ours to warn about: no dockplan_warnings(), and SYSTEM includes for users.
 add_library(dockplan_idl STATIC ${idl_sources})
