@@ -25,6 +25,13 @@ bool MatchedPeers::contains(const Guid& peer) const {
   return std::find(peers_.begin(), peers_.end(), peer) != peers_.end();
 }
 
+Guid MatchedPeers::of_participant(const eprosima::fastrtps::rtps::GuidPrefix_t& participant) const {
+  std::lock_guard lock(mutex_);
+  const auto it = std::find_if(peers_.begin(), peers_.end(),
+                               [&](const Guid& g) { return g.guidPrefix == participant; });
+  return it != peers_.end() ? *it : Guid::unknown();
+}
+
 bool MatchedPeers::wait_for_count(std::size_t count,
                                   std::chrono::steady_clock::time_point deadline) const {
   std::unique_lock lock(mutex_);

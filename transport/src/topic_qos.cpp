@@ -27,7 +27,8 @@ void apply(const TopicQos& topic_qos, Qos& qos) {
   qos.history().depth = topic_qos.depth;
   if (topic_qos.deadline_s > 0.0) qos.deadline().period = duration(topic_qos.deadline_s);
   if (topic_qos.liveliness_lease_s > 0.0) {
-    qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().kind =
+        topic_qos.manual_liveliness ? dds::MANUAL_BY_TOPIC_LIVELINESS_QOS : dds::AUTOMATIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = duration(topic_qos.liveliness_lease_s);
     qos.liveliness().announcement_period = duration(topic_qos.liveliness_lease_s / 3.0);
   }

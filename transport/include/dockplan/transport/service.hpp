@@ -5,6 +5,26 @@
 // related_sample_identity = (requester's reply-reader GUID, request sequence number) as
 // rmw_fastrtps does, so ROS 2 clients match replies their way.
 //
+// First reply to another vendor's client (issue 14). A reliable, volatile reader of Cyclone DDS
+// (and others that follow the same reading of the RTPS spec) decides where its history of a
+// newly matched writer ends and live data begins from the first HEARTBEAT it processes: every
+// sequence number up to that heartbeat's last one counts as old history, is acknowledged and never
+// delivered. Fast DDS 2.9 sends one heartbeat when it matches a reader and none later while it has
+// nothing unacknowledged; it answers a client's pre-emptive ACKNACK with a heartbeat only for the
+// base-0 form Fast DDS itself sends (Cyclone's has base 1). Discovery is asymmetric, so that one
+// heartbeat often reaches the client before the client has discovered our reply writer and is
+// dropped; the first heartbeat the client then processes is the one piggybacked on our reply,
+// which covers the reply, and the reply is lost although both sides were matched. The fix, at the
+// root: before the first reply to a reader that did not identify itself (no
+// related_sample_identity, i.e. not Fast DDS or rmw_fastrtps), the reply is held until our writer
+// has matched that reader (found by the requester's participant, the GUID prefix of its request
+// writer), and then the reply writer sends a heartbeat of its own (assert_liveliness() on a
+// MANUAL_BY_TOPIC writer, qos::kServiceReply) before it writes the reply. That heartbeat's last
+// sequence number is below the reply's, and it is sent after the client discovered the writer (a
+// client sends only once both its endpoints are matched), so the client starts its live data
+// before the reply. Heartbeat and reply leave on one socket in that order. Later replies to the
+// same reader need nothing: once a client has processed a heartbeat, it is in sync.
+//
 // A Service trait names the types and topics:
 //   struct S { using RequestType = …PubSubType; using ReplyType = …PubSubType;
 //              static constexpr std::string_view kRequestTopic, kReplyTopic;
@@ -56,6 +76,7 @@ class ServiceServer {
   struct ReplyTo {
     std::decay_t<decltype(std::declval<const Request&>().id())> id;
     Guid requester_reader;  ///< the requester's reply reader, unknown for other vendors' clients
+    Guid requester_writer;  ///< the requester's request writer (its prefix names its participant)
     eprosima::fastrtps::rtps::WriteParams params;
   };
   /// Either fills reply and returns true (sent at once), or keeps `to` and returns false, and
@@ -75,7 +96,7 @@ class ServiceServer {
   ServiceServer(Participant& participant, DeferringHandler handler, const ServiceServerOptions& options = {})
       : options_(options),
         handler_(std::move(handler)),
-        replies_(participant, Service::kReplyTopic, qos::kService,
+        replies_(participant, Service::kReplyTopic, qos::kServiceReply,
                  [this](const Guid& reader) { flush_held(reader); }),
         requests_(participant, Service::kRequestTopic, qos::kService,
                   [this](Request& request, const eprosima::fastdds::dds::SampleInfo& info) {
@@ -96,6 +117,9 @@ class ServiceServer {
   std::uint64_t unmatched_replies() const { return unmatched_.load(); }
   /// Replies Fast DDS refused to write.
   std::uint64_t failed_writes() const { return failed_writes_.load(); }
+  /// Heartbeats before a first reply to another vendor's reader that Fast DDS refused to send
+  /// (assert_liveliness failed): that reply may have been taken for old history.
+  std::uint64_t failed_heartbeats() const { return failed_heartbeats_.load(); }
   const MatchedPeers& requesters() const { return requests_.matched(); }
 
  private:
@@ -105,6 +129,7 @@ class ServiceServer {
     ReplyTo to;
     to.id = request.id();
     to.requester_reader = info.related_sample_identity.writer_guid();
+    to.requester_writer = info.sample_identity.writer_guid();
     const Guid reply_reader = to.requester_reader != GUID_t::unknown()
                                   ? to.requester_reader
                                   : info.sample_identity.writer_guid();
@@ -130,16 +155,37 @@ class ServiceServer {
   void send(const ReplyTo& to, const Reply& reply) {
     using namespace eprosima::fastrtps::rtps;
     ++served_;  // before the write: a client that has its reply sees it counted
+    const bool identified = to.requester_reader != GUID_t::unknown();
+    Guid reader = to.requester_reader;
     {
       std::lock_guard lock(held_mutex_);
       drop_expired();
-      // Without a known reader GUID (another vendor's client) there is nothing to wait for.
-      if (to.requester_reader != GUID_t::unknown() && !replies_.matched().contains(to.requester_reader)) {
-        held_.push_back({to.requester_reader, reply, to.params, std::chrono::steady_clock::now() + wait()});
+      // Another vendor's client names no reader: its reply reader is the one of the requester's
+      // participant. Until our writer has matched it, a reply would not reach it at all.
+      if (!identified) reader = replies_.matched().of_participant(to.requester_writer.guidPrefix);
+      if (reader == GUID_t::unknown() || !replies_.matched().contains(reader)) {
+        held_.push_back({reader, to.requester_writer.guidPrefix, reply, to.params, !identified,
+                         std::chrono::steady_clock::now() + wait()});
         return;
       }
     }
-    WriteParams params = to.params;
+    write(reader, reply, to.params, !identified);
+  }
+
+  // Writes one reply to a matched reader; the first one to a reader that did not identify itself
+  // goes after a heartbeat (see the top of this file).
+  void write(const Guid& reader, const Reply& reply, eprosima::fastrtps::rtps::WriteParams params,
+             bool foreign) {
+    std::lock_guard lock(write_mutex_);  // the heartbeat and the reply, in this order
+    if (foreign && std::find(synced_.begin(), synced_.end(), reader) == synced_.end()) {
+      // Readers that went away are forgotten here, so the list stays as long as the matched set.
+      std::erase_if(synced_, [&](const Guid& g) { return !replies_.matched().contains(g); });
+      if (replies_.get()->assert_liveliness() == ReturnCode_t::RETCODE_OK) {
+        synced_.push_back(reader);
+      } else {
+        ++failed_heartbeats_;
+      }
+    }
     if (!replies_.write(reply, params)) ++failed_writes_;
   }
 
@@ -156,14 +202,17 @@ class ServiceServer {
     held_.erase(expired, held_.end());
   }
 
-  // Called when a reader matches the reply writer: send it the replies held for it.
+  // Called when a reader matches the reply writer: send it the replies held for it (named by
+  // GUID, or by participant for another vendor's client).
   void flush_held(const Guid& reader) {
     std::vector<Held> ready;
     {
       std::lock_guard lock(held_mutex_);
       drop_expired();
       for (auto it = held_.begin(); it != held_.end();) {
-        if (it->reader == reader) {
+        const bool for_it = it->reader == reader ||
+                            (it->reader == Guid::unknown() && it->participant == reader.guidPrefix);
+        if (for_it) {
           ready.push_back(std::move(*it));
           it = held_.erase(it);
         } else {
@@ -171,15 +220,15 @@ class ServiceServer {
         }
       }
     }
-    for (Held& h : ready) {
-      if (!replies_.write(h.reply, h.params)) ++failed_writes_;
-    }
+    for (Held& h : ready) write(reader, h.reply, h.params, h.foreign);
   }
 
   struct Held {
-    Guid reader;
+    Guid reader;  ///< unknown while another vendor's reader is not matched yet
+    eprosima::fastrtps::rtps::GuidPrefix_t participant;  ///< the requester's
     Reply reply;
     eprosima::fastrtps::rtps::WriteParams params;
+    bool foreign;  ///< the requester did not name its reader
     std::chrono::steady_clock::time_point deadline;
   };
 
@@ -188,6 +237,9 @@ class ServiceServer {
   Reply reply_;  // the listener thread's; deferred replies bring their own
   std::mutex held_mutex_;
   std::vector<Held> held_;  // replies waiting for their requester's reader to match
+  std::mutex write_mutex_;
+  std::vector<Guid> synced_;  // unnamed readers that were sent a heartbeat before their first reply
+  std::atomic<std::uint64_t> failed_heartbeats_{0};
   std::atomic<std::uint64_t> served_{0};
   std::atomic<std::uint64_t> deferred_{0};
   std::atomic<std::uint64_t> unmatched_{0};
@@ -217,7 +269,7 @@ class ServiceClient {
   explicit ServiceClient(Participant& participant, std::uint64_t client_id = 0)
       : client_id_(client_id != 0 ? client_id : random_id()),
         requests_(participant, Service::kRequestTopic, qos::kService),
-        replies_(participant, Service::kReplyTopic, qos::kService,
+        replies_(participant, Service::kReplyTopic, qos::kServiceReply,
                  [this](Reply& reply, const eprosima::fastdds::dds::SampleInfo&) { receive(reply); }) {
     outstanding_.reserve(16);
   }

@@ -43,6 +43,8 @@ class MatchedPeers {
   void update(const eprosima::fastrtps::rtps::InstanceHandle_t& peer, int change);
   std::size_t count() const;
   bool contains(const Guid& peer) const;
+  /// The first matched peer of that participant (GUID prefix), or Guid::unknown().
+  Guid of_participant(const eprosima::fastrtps::rtps::GuidPrefix_t& participant) const;
   /// True once at least `count` peers are matched, false when the deadline passed first.
   bool wait_for_count(std::size_t count, std::chrono::steady_clock::time_point deadline) const;
   /// True once `peer` is matched, false when the deadline passed first.

@@ -33,6 +33,9 @@ struct TopicQos {
   int depth = 10;               ///< KEEP_LAST depth, samples [10]
   double deadline_s = 0.0;      ///< offered/requested deadline, s; 0 = none [0]
   double liveliness_lease_s = 0.0;  ///< AUTOMATIC liveliness lease, s; 0 = infinite [0]
+  /// Liveliness MANUAL_BY_TOPIC instead of AUTOMATIC (with liveliness_lease_s > 0): the writer's
+  /// assert_liveliness() then sends a heartbeat to every matched reader at once [false].
+  bool manual_liveliness = false;
 };
 
 namespace qos {
@@ -47,6 +50,14 @@ inline constexpr TopicQos kState{.reliable = false, .transient_local = false, .d
 /// joiner (a restarted service must not answer old requests).
 inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .depth = 10,
                                    .deadline_s = 0.0, .liveliness_lease_s = 0.0};
+/// rr/…Reply as the service writes it: kService, and liveliness MANUAL_BY_TOPIC so that
+/// assert_liveliness() sends a heartbeat on demand (ServiceServer's first reply to another
+/// vendor's client needs one, see service.hpp). Readers requesting AUTOMATIC (the default of
+/// every vendor and of ROS 2) match it; the lease only sets how long a reader counts the writer
+/// alive without a reply (every write asserts it): a day, as nothing reads service liveliness.
+inline constexpr TopicQos kServiceReply{.reliable = true, .transient_local = false, .depth = 10,
+                                        .deadline_s = 0.0, .liveliness_lease_s = 86400.0,
+                                        .manual_liveliness = true};
 /// rt/dockplan/docking_status: a late joiner gets the current status. Liveliness AUTOMATIC with
 /// a 2 s lease (Fast DDS asserts it every lease/3): a reader sees the planner not alive within
 /// 2 s of its process dying or being cut off, before the 3 s participant lease unmatches it.
