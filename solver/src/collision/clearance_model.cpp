@@ -41,6 +41,7 @@ constexpr double kIndepPreferredBelow = 1e-7;
 // a face, an edge or a curved patch of the Minkowski difference: wide at these shapes' sizes).
 constexpr int kDepthStarts = 96;
 constexpr int kDepthRefined = 3;
+constexpr int kDepthIterations = 400;  // per refined start
 
 struct CapsuleBound {
   double distance = 0.0;  // signed distance of the outer capsules, a lower bound for the bodies
@@ -200,7 +201,10 @@ const std::array<Eigen::Vector3d, kDepthStarts>& depth_starts() {
 double refine_depth(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, const CollisionBody& b,
                     const Eigen::Isometry3d& X_RCb, Eigen::Vector3d* n) {
   double best = overlap(a, X_RCa, b, X_RCb, *n);
-  for (double step = 0.1; step > 1e-9;) {
+  // The step grows after a move (a long valley is crossed in few steps) and the search is capped:
+  // a fixed step crept along valleys for up to 0.3 s on one pair.
+  int iterations = 0;
+  for (double step = 0.1; step > 1e-9 && iterations < kDepthIterations; ++iterations) {
     const Eigen::Vector3d t1 = n->unitOrthogonal();
     const Eigen::Vector3d t2 = n->cross(t1);
     bool moved = false;
@@ -216,7 +220,7 @@ double refine_depth(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, cons
         break;
       }
     }
-    if (!moved) step *= 0.5;
+    step = moved ? std::min(2.0 * step, 0.2) : 0.5 * step;
   }
   return best;
 }
