@@ -826,8 +826,9 @@ void DockingController::maybe_request_replan(double now_s, const char* why) {
     r.vehicle.R_DG = run_->direction->R_DG(analysis_.study.vehicle_roll_rad);
     r.horizon_s = options_.max_capture_time_s;
     replan_request_pending_ = true;
+    // Under the lock: the worker cannot finish (and clear it) before it is set.
+    replan_busy_.store(true, std::memory_order_release);
   }
-  replan_busy_.store(true, std::memory_order_release);
   replan_cv_.notify_one();
   replan_awaited_ = replan_next_id_;
   replan_requested_at_ = now_s;

@@ -89,7 +89,8 @@ class OnlineStep {
 
   /// True when (q, qd) is within the limits and every joint can still brake before its position
   /// limits under this step's discretisation (up to 1e-9 rad of accumulated round-off): the
-  /// invariant update() keeps.
+  /// invariant update() keeps. With jerk limits: at zero acceleration, braking with the jerk-
+  /// limited profile (update() keeps the invariant for the acceleration it outputs).
   bool braking_safe(const JointVector& q, const JointVector& qd) const;
 
   /// Moves (q, qd) into the braking-safe set (q clamped into the limits, |qd| reduced until the
