@@ -97,7 +97,13 @@ struct ControllerOptions {
   /// follow within the time to capture. The time-optimal interception (solver::
   /// InterceptionPlanner) is solved on the controller's re-plan worker from the commanded state;
   /// the tick keeps servoing meanwhile and tracks the finished plan while it agrees with the
-  /// prediction. false: the online step alone follows every jump.
+  /// prediction. false: the online step alone follows every jump. The plan arrives at the grasp
+  /// point when the vehicle does (its T is the vehicle's arrival, and among the motions with
+  /// that T it is the smoothest), so while one is tracked the tracking-error bound judges the arm
+  /// against the plan's TCP, not against the grasp point it reaches only at T. Measured on the
+  /// loop test's 0.2 m jump: both dock, the error peaks at 0.18 m with and without the plan (the
+  /// jump itself), its mean in SERVOING is 0.048 m with the plan and 0.031 m with the online step
+  /// alone, which closes the gap sooner.
   bool replan = true;
   /// A plan is tracked only while the point where it intercepts the vehicle (p(T)) lies within
   /// this distance, in the projection plane, of where the current prediction puts the vehicle at
@@ -187,6 +193,8 @@ struct TickResult {
 /// when the analysis's study is not acceleration_aware, the constructor re-scores its poses
 /// with rest-to-rest transfer times (evaluate_direction), so Q, the optimal paths and the
 /// nominal poses are those that hold on the real arm (DESIGN.md "Dockability metric").
+/// The controller owns one re-plan worker thread for its lifetime (ControllerOptions::replan),
+/// which waits on a condition variable and solves one interception at a time.
 class DockingController {
  public:
   /// chain, analysis and clearance (may be null: no collision checking, the preparation motion is
