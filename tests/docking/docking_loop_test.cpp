@@ -84,6 +84,7 @@ struct Scenario {
   double usbl_noise_m = 0.05;   // per axis, 1σ
   double usbl_bearing_deg = 0.0;  // 1σ of each bearing angle, seen from the DS origin
   int usbl_outlier_every = 0;   // every n-th fix 2 m off (0: none)
+  unsigned seed = 5;            // of the navigation noise
   double start_at_s = 0.0;  // when the operator sends START
   bool arm_stalls_in_servoing = false;  // the joint states stop following the setpoints
   double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
@@ -104,7 +105,7 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
   EXPECT_TRUE(controller.offer_joint_state(joints, 0.0));
   bool started = false;
   bool drifting = false;
-  std::mt19937_64 rng(5);
+  std::mt19937_64 rng(scenario.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const auto noise3 = [&](double sigma) {
     return Eigen::Vector3d(sigma * gauss(rng), sigma * gauss(rng), sigma * gauss(rng));
@@ -393,24 +394,40 @@ Scenario usbl_drift() {
 }
 
 // 1 Hz USBL alone (5 cm and 0.2° noise, 0.3 s late, every fifth fix an outlier 2 m off) with the
-// defaults but for the state timeout: the innovation of each fix is blended in over the fix
-// period and the drift extrapolated only as far as it is known, so the predicted path moves
-// smoothly and the arm stays on it; docks. This is near the edge of what 1 Hz fixes allow: with
-// 0.5° bearing noise this seed's tracking error reaches the 0.15 m bound, and with every fourth
-// fix an outlier the TCP ends 0.2 m from the true grasp point (the filter's own belief is off).
-TEST(DockingLoop, DocksOnOneHertzUsblWithOnlyTheStateTimeoutRaised) {
+// defaults but for the state timeout, over 20 noise seeds: blending each fix's innovation over
+// the fix period and extrapolating the drift only as far as it is known make the controller
+// dock in some of them, where without both it docks in none. The true capture error (TCP to the
+// vehicle's real grasp point when DOCKING begins) shows how far this is from a reliable catch:
+// measured 9/20 docked, 2/20 within 0.1 m of the true grasp point (the filter's own belief is
+// 0.15-0.3 m off in the others); with acceleration_psd 0.001 13/20 and 5/20.
+TEST(DockingLoop, OneHertzUsblWithOnlyTheStateTimeoutRaisedDocksSometimes) {
+  const auto count = [](const ControllerOptions& options, int* docked, int* caught) {
+    *docked = *caught = 0;
+    for (unsigned seed = 1; seed <= 20; ++seed) {
+      DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+      Scenario s = usbl_drift();
+      s.usbl_bearing_deg = 0.2;
+      s.usbl_outlier_every = 5;
+      s.seed = seed;
+      const LoopRecord r = run_loop(controller, s);
+      if (r.final_phase == Phase::kDocked) ++*docked;
+      if (r.final_phase == Phase::kDocked && r.capture_error_m < 0.1) ++*caught;
+    }
+  };
   ControllerOptions options;
   options.state_timeout_s = 1.5;
-  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
-  Scenario s = usbl_drift();
-  s.usbl_bearing_deg = 0.2;
-  s.usbl_outlier_every = 5;
-  const LoopRecord r = run_loop(controller, s);
-  EXPECT_EQ(r.final_phase, Phase::kDocked) << "fell back at " << r.fallback_s << " s: "
-                                           << r.fallback_reason;
-  EXPECT_GT(controller.status().gated_samples, 0u);
-  // Caught: the TCP within the capture range of the vehicle's true grasp point.
-  EXPECT_LT(r.capture_error_m, options.capture_range_m + 0.05);
+  int docked = 0, caught = 0;
+  count(options, &docked, &caught);
+  options.innovation_blend_s = 0.0;
+  options.max_drift_std_m = 0.0;
+  int docked_raw = 0, caught_raw = 0;
+  count(options, &docked_raw, &caught_raw);
+  std::cout << "1 Hz USBL over 20 seeds: docked " << docked << " (" << caught
+            << " within 0.1 m of the true grasp point); without blending and the drift bound "
+            << docked_raw << " (" << caught_raw << ")\n";
+  EXPECT_GE(docked, 6);
+  EXPECT_GT(docked, docked_raw);
+  EXPECT_GE(caught, 1);
 }
 
 // Without the blend (innovation_blend_s = 0) the same vehicle's predicted path jumps at each fix:
