@@ -109,6 +109,8 @@ class CycloneInteropTest : public ::testing::Test {
 
   void SetUp() override {
     analysis.model_sha256 = planner::file_sha256(testing::reference_urdf());
+    analysis.limits_sha256 =
+        planner::file_sha256(std::string(DOCKPLAN_SOURCE_DIR) + "/models/reference_5dof.joint_limits.yaml");
     dir = std::filesystem::temp_directory_path() / ("dockplan-cyclone-test-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     analysis_file = (dir / "analysis.json").string();
