@@ -17,7 +17,7 @@ set(cyclone_types
   builtin_interfaces/msg/Time std_msgs/msg/Header sensor_msgs/msg/JointState
   geometry_msgs/msg/Point geometry_msgs/msg/Quaternion geometry_msgs/msg/Pose
   dockplan/msg/RequestId dockplan/msg/ApproachPathChoice
-  dockplan/msg/PlanRequest dockplan/msg/PlanReply dockplan/msg/DockingStatus)
+  dockplan/msg/PlanRequest dockplan/msg/PlanReply dockplan/msg/DockingStatus dockplan/msg/JointSetpoint)
 set(cyclone_out ${CMAKE_CURRENT_BINARY_DIR}/idlc)
 set(cyclone_sources)
 foreach(type ${cyclone_types})

@@ -31,6 +31,7 @@
 
 #include "dds/dds.h"
 #include "dockplan/msg/DockingStatus.h"
+#include "dockplan/msg/JointSetpoint.h"
 #include "dockplan/msg/PlanReply.h"
 #include "dockplan/msg/PlanRequest.h"
 #include "sensor_msgs/msg/JointState.h"
@@ -405,6 +406,48 @@ static int joint_states(dds_domainid_t domain, int wanted, int timeout_ms) {
   return 0;
 }
 
+/* joint-setpoint DOMAIN N TIMEOUT_MS: a reader of rt/dockplan/joint_setpoint (best effort, keep
+ * last 1, as the planner writes it) prints N setpoints: seq, names, positions. */
+static int joint_setpoints(dds_domainid_t domain, int wanted, int timeout_ms) {
+  const dds_entity_t participant = check("participant", dds_create_participant(domain, NULL, NULL));
+  const dds_entity_t topic = check("joint setpoint topic",
+                                   dds_create_topic(participant, &dockplan_msg_dds__JointSetpoint__desc,
+                                                    "rt/dockplan/joint_setpoint", NULL, NULL));
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+  const dds_entity_t reader = check("joint setpoint reader", dds_create_reader(participant, topic, qos, NULL));
+  dds_delete_qos(qos);
+  const dds_entity_t waitset = check("waitset", dds_create_waitset(participant));
+  const dds_entity_t readable = check("read condition", dds_create_readcondition(reader, DDS_ANY_STATE));
+  dds_waitset_attach(waitset, readable, 0);
+  dockplan_msg_dds__JointSetpoint_ setpoint;
+  memset(&setpoint, 0, sizeof setpoint);
+  void* samples[1] = {&setpoint};
+  dds_sample_info_t info;
+  int got = 0;
+  const int64_t deadline = now_ns() + DDS_MSECS(timeout_ms);
+  while (got < wanted && now_ns() < deadline) {
+    dds_waitset_wait(waitset, NULL, 0, deadline - now_ns());
+    while (got < wanted && dds_take(reader, samples, &info, 1, 1) == 1) {
+      if (!info.valid_data) continue;
+      ++got;
+      printf("{\"seq\":%" PRIu64 ",\"names\":[", setpoint.seq);
+      for (uint32_t i = 0; i < setpoint.names._length; ++i) {
+        if (i > 0) putchar(',');
+        print_string(setpoint.names._buffer[i]);
+      }
+      printf("],\"position\":[");
+      for (uint32_t i = 0; i < setpoint.position._length; ++i) printf("%s%.17g", i > 0 ? "," : "", setpoint.position._buffer[i]);
+      printf("],\"velocity_size\":%u,\"acceleration_size\":%u}\n", setpoint.velocity._length,
+             setpoint.acceleration._length);
+    }
+  }
+  dds_sample_free(&setpoint, &dockplan_msg_dds__JointSetpoint__desc, DDS_FREE_CONTENTS);
+  dds_delete(participant);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc >= 9 && strcmp(argv[1], "first-replies") == 0) {
     return first_replies(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]), atof(argv[5]), atof(argv[6]),
@@ -413,6 +456,9 @@ int main(int argc, char** argv) {
   if (argc >= 4 && strcmp(argv[1], "bad-requests") == 0) return bad_requests(atoi(argv[2]), atoi(argv[3]));
   if (argc >= 7 && strcmp(argv[1], "round-trips") == 0) {
     return round_trips(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]), atof(argv[5]), atof(argv[6]));
+  }
+  if (argc >= 5 && strcmp(argv[1], "joint-setpoint") == 0) {
+    return joint_setpoints(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]));
   }
   if (argc >= 5 && strcmp(argv[1], "joint-states") == 0) {
     return joint_states(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]));

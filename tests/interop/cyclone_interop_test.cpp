@@ -19,6 +19,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -26,6 +27,7 @@
 
 #include "dockplan/planner/analysis_cache.hpp"
 #include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/transport/docking_node.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
 #include "child_process.hpp"
@@ -227,6 +229,48 @@ TEST_F(CycloneInteropTest, JointStatesReadInTheSensorMsgsLayout) {
   for (const auto& line : lines) {
     EXPECT_EQ(line["name"].get<std::vector<std::string>>(), names) << line;
     EXPECT_EQ(line["position"].size(), names.size()) << line;
+  }
+}
+
+// A Cyclone reader of rt/dockplan/joint_setpoint reads the controller's setpoints while a docking
+// runs (serve with the controller, the mock bridge's joint states, a scripted vehicle, START): the
+// model's joint names, one position, velocity and acceleration each, seq increasing.
+TEST_F(CycloneInteropTest, JointSetpointsReadWhileDocking) {
+  const std::string study = std::string(DOCKPLAN_SOURCE_DIR) + "/models/studies/docking.yaml";
+  Child service({DOCKPLAN_EXECUTABLE, "serve", "--study", study, "--domain", d(), "--transport", "udp",
+                 "--on-demand-bound-deg", "0"});
+  Child bridge({DOCKPLAN_EXECUTABLE, "bridge", "--device", "mock", "--model", testing::reference_urdf(),
+                "--domain", d(), "--transport", "udp", "--rate", "100"});
+  Child vehicle({DOCKPLAN_EXECUTABLE, "vehicle", "--offset", "0", "0.1", "--start-s", "-30", "--speed", "0.3",
+                 "--domain", d(), "--transport", "udp", "--duration", "60"});
+  transport::ParticipantOptions o;
+  o.domain_id = domain;
+  o.transport = transport::LoopbackTransport::kUdp;
+  transport::Participant participant(o, "operator");
+  transport::CommandClient commands(participant);
+  ASSERT_TRUE(commands.wait_for_service(60s));
+  transport::CommandResult started;
+  // START needs the bridge's joint states to have arrived: ask again until they have.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    started = commands.send(msg::CommandRequest_Constants::START, std::numbers::pi, 0.0, 10s);
+    if (started.accepted || started.message.find("joint state") == std::string::npos) break;
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_TRUE(started.accepted) << started.message;
+  const auto [output, code] = run(cyclone("joint-setpoint " + d() + " 5 30000"));
+  ASSERT_EQ(code, 0) << output;
+  const auto lines = json_lines(output);
+  ASSERT_EQ(lines.size(), 5u) << output;
+  std::vector<std::string> names;
+  for (const auto& joint : chain.joints()) names.push_back(joint.name);
+  std::uint64_t last_seq = 0;
+  for (const auto& line : lines) {
+    EXPECT_EQ(line["names"].get<std::vector<std::string>>(), names) << line;
+    EXPECT_EQ(line["position"].size(), names.size()) << line;
+    EXPECT_EQ(line["velocity_size"].get<std::size_t>(), names.size()) << line;
+    EXPECT_EQ(line["acceleration_size"].get<std::size_t>(), names.size()) << line;
+    EXPECT_GT(line["seq"].get<std::uint64_t>(), last_seq) << line;
+    last_seq = line["seq"].get<std::uint64_t>();
   }
 }
 
