@@ -314,9 +314,14 @@ TEST_F(BridgeTest, GantryBridgeFollowsSetpointsAndPublishesItsState) {
     return bridge.counters().received > 0;
   }));
   for (int k = 0; k < 200; ++k) {
+    if (k % 5 == 0) {  // within the watchdog (10 cycles); wait for delivery, so a loaded machine
+                       // cannot make simulated time outrun the setpoint stream
+      const auto before = bridge.counters().received;
+      writer.write(sp);
+      ASSERT_TRUE(eventually([&] { return bridge.counters().received > before; }));
+    }
     t += 0.01;
     ASSERT_TRUE(bridge.cycle(t, 0.01).ok());
-    if (k % 5 == 0) writer.write(sp);  // within the watchdog
   }
   // Best effort, keep last 1: a burst of states may lose any one, so keep cycling (and sending the
   // setpoint within the watchdog) until one arrives.
