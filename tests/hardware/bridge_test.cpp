@@ -233,8 +233,13 @@ TEST_F(BridgeTest, WatchdogHoldsAfterThePublisherIsKilled) {
   const std::set<std::string> ours = participant_segments("self");
   pid_t child = -1;
   ASSERT_EQ(posix_spawn(&child, argv[0], nullptr, nullptr, argv.data(), environ), 0);
-  const bool streaming = eventually([&] { const auto c = bridge.counters();
-    return c.received - c.refused >= 50; }, 15000ms);
+  // Kill it while the stream flows (on a loaded machine a stall of the publisher alone can trip
+  // the watchdog earlier; that hold is not the one under test).
+  const bool streaming = eventually([&] {
+    const auto c = bridge.counters();
+    std::lock_guard guard(lock);
+    return c.received - c.refused >= 50 && !bridge.core().gate().holding();
+  }, 15000ms);
   const std::set<std::string> theirs = participant_segments(std::to_string(child));
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
