@@ -22,6 +22,7 @@
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "model_paths.hpp"
+#include "stop_signals.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -47,15 +48,6 @@ std::unique_ptr<hardware::AxisDevice> make_arm(const BridgeArgs& args, const sol
   if (args.device != "sim") throw std::invalid_argument("--device = " + args.device + ": must be sim or mock");
   const std::string config = args.config.empty() ? (models_dir() / "hitl_4dof.pid.yaml").string() : args.config;
   return std::make_unique<hardware::SimulatedArm>(std::move(axes), hardware::LoadSimulatedArmConfig(config, args.preset));
-}
-
-sigset_t block_stop_signals() {
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  return signals;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

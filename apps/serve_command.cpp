@@ -32,6 +32,7 @@
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
 #include "model_paths.hpp"
+#include "stop_signals.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -95,17 +96,6 @@ planner::Analysis compute_analysis(const ServeArgs& args, const solver::Kinemati
                                            : "warning: the cache could not be written");
   }
   return analysis;
-}
-
-// Signals arrive at a thread that waits for them; the DDS threads, created after this, inherit
-// the blocked mask, so no handler runs inside Fast DDS.
-sigset_t block_stop_signals() {
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  return signals;
 }
 
 std::string on_demand_description(double bound_deg) {

@@ -28,6 +28,7 @@
 #include "dockplan/transport/topic.hpp"
 #include "model_paths.hpp"
 #include "scripted_vehicle.hpp"
+#include "stop_signals.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -78,11 +79,7 @@ int run(const VehicleArgs& args) {
   const Eigen::Vector3d p_DR = chain.X_R_fixed(args.reference_link).translation();
   const transport::ParticipantOptions dds = args.dds.options();
 
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  sigset_t signals = block_stop_signals();
   transport::Participant participant(dds, "dockplan vehicle");
   transport::Writer<msg::AuvStatePubSubType> writer(participant, transport::topics::kAuvState,
                                                     transport::qos::kStream);
