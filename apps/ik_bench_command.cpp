@@ -39,7 +39,7 @@ struct BenchArgs {
   int grid_stride = 1;
 };
 
-// The grid comparison of the issue: heading 180°, pitch 0°, full mode, no clearance, a 0.1 m grid
+// The per-path grid comparison: heading 180°, pitch 0°, full mode, no clearance, a 0.1 m grid
 // over ±1.2 m. Per path: distinct poses of solve_all against a 64-seed Ipopt multi-start (the
 // same Halton seeds, each solved by the constrained solver, de-duplicated the same way).
 nlohmann::json grid_comparison(const solver::KinematicChain& chain, int stride) {

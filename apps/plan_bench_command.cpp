@@ -187,7 +187,7 @@ int bench(const BenchArgs& args) {
     out["failed_requests"] = failures;
     out["bare_fastdds"] = bare_stats ? stats_json(*bare_stats) : nlohmann::json(nullptr);
     out["peer_figure"] = {{"p50_us", 124}, {"p99_us", 201},
-                          {"what", "bare Fast DDS 2.9 request->reply, two processes, loopback (issue 6)"}};
+                          {"what", "bare Fast DDS 2.9 request->reply, two processes, loopback"}};
     out["targets"] = {{"p50_us", 250}, {"p99_us", 1000}};
     std::cout << out.dump(2) << "\n";
   } else {
@@ -198,7 +198,7 @@ int bench(const BenchArgs& args) {
       std::printf("bare Fast DDS round trip (same payload, no lookup), same run: p50 %.1f us  p99 %.1f us  max %.1f us\n",
                   bare_stats->p50_us, bare_stats->p99_us, bare_stats->max_us);
     }
-    std::printf("peer figure (issue 6): bare request->reply p50 124 us, p99 201 us; target: plan p50 <= 250 us, p99 <= 1000 us\n");
+    std::printf("peer figure measured at the project's start: bare request->reply p50 124 us, p99 201 us; target: plan p50 <= 250 us, p99 <= 1000 us\n");
   }
   return failures == 0 ? 0 : 1;
 }

@@ -1,4 +1,4 @@
-// dockplan sim-montecarlo: a Monte Carlo check of the docking guarantee (issue 10, item 8). Random
+// dockplan sim-montecarlo: a Monte Carlo check of the docking guarantee. Random
 // paths P in the guaranteed region Q with lateral speeds up to m(P), drifting no farther than d_th
 // from P while the arm servoes, must dock; just outside the
 // guarantee (1.2–2 m(P)) they need not. Run for both metrics: the paper's (infinite joint

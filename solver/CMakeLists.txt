@@ -1,4 +1,4 @@
-# solver: four areas (DESIGN.md "Architecture"): kinematics/, ik/, collision/, motion/.
+# solver: four areas (docs/design.md "Architecture"): kinematics/, ik/, collision/, motion/.
 # Never includes a DDS header.
 dockplan_module(solver
   DEPENDS

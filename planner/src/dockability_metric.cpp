@@ -59,7 +59,7 @@ TransferTime::TransferTime(const solver::JointVector& velocity,
   }
 }
 
-// Rest-to-rest minimum time of one joint from the analytic synchronized profile (issue 5). Any
+// Rest-to-rest minimum time of one joint from the analytic synchronized profile. Any
 // longer duration is feasible for a joint, so synchronising all joints to the slowest keeps t_AP
 // the largest of these times.
 double TransferTime::joint_time(int joint, double dq) const {

@@ -122,7 +122,7 @@ TEST(ClearanceModel, GripperFoldedBackOntoTheUpperArmIsASelfCollision) {
   }
 }
 
-// Issue 11: an iterate of Ipopt's constrained solve of `dockplan ik --heading 180 --pitch 0
+// Regression: an iterate of Ipopt's constrained solve of `dockplan ik --heading 180 --pitch 0
 // --offset 0 0.1 --mode axis` (the gripper pressed into the DS wall). libccd's EPA asserted on it
 // (SIGABRT) inside FCL's signed distance; now the penetration is measured, no abort.
 TEST(ClearanceModel, PenetrationThatAbortedInLibccdEpaIsMeasured) {

@@ -242,7 +242,7 @@ TEST(DockingPose, CollisionCheckingRejectsPosesInsideTheDs) {
   }
 }
 
-// Issue 11: this path in axis mode reached libccd's EPA (signed distance of a penetrating pair
+// Regression: this path in axis mode reached libccd's EPA (signed distance of a penetrating pair
 // during Ipopt's iterations) and aborted the process on an assertion inside FCL. It must return.
 TEST(DockingPose, AxisModePathThatAbortedInFclReturnsPoses) {
   const ClearanceModel clearance =

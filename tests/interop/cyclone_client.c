@@ -54,7 +54,7 @@ static dds_entity_t check(const char* what, dds_entity_t e) {
   return e;
 }
 
-/* The service QoS of DESIGN.md's topic table: reliable, volatile, keep last 10. */
+/* The service QoS of docs/design.md's topic table: reliable, volatile, keep last 10. */
 static dds_qos_t* service_qos(void) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));

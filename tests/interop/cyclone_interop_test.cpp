@@ -1,7 +1,7 @@
 // Another vendor's client against `dockplan serve`: cyclone_client (Eclipse Cyclone DDS's C API,
 // types from the shipped DDS-level IDL by idlc) in this test's private DDS domain, over loopback
 // only. Fresh clients each send one request right after matching and every first reply must
-// arrive (issue 14: Fast DDS's first heartbeat could reach a client before it knew the reply
+// arrive (Fast DDS's first heartbeat could reach a client before it knew the reply
 // writer, and the reply was then taken for old history); replies equal `dockplan plan --json`;
 // malformed requests get BAD_REQUEST; a late-joining docking_status reader gets the current
 // status; joint states read in the sensor_msgs layout. Counts and waits are bounded; nothing here asserts wall time (round trips are printed).

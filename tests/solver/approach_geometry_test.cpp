@@ -1,4 +1,4 @@
-// Travel direction, projection-plane basis and grasp frame, against DESIGN.md's conventions.
+// Travel direction, projection-plane basis and grasp frame, against docs/design.md's conventions.
 
 #include <cmath>
 #include <limits>

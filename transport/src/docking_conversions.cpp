@@ -141,7 +141,7 @@ void ToDockingStatus(const docking::StatusSnapshot& status, msg::DockingStatus* 
   message->phase(ToWire(status.phase));
   if (status.last_rejection.empty()) {
     message->reason(status.reason);
-  } else {  // issue 9: a rejected sample is counted and named in the status reason
+  } else {  // an operator sees why samples are refused, not only how many
     message->reason(status.reason + "; " + std::to_string(status.rejected_samples) +
                     " AuvState samples rejected, the last: " + status.last_rejection);
   }

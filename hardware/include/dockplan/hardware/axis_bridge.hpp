@@ -1,5 +1,5 @@
 #pragma once
-// The hardware bridge (DESIGN.md "DDS interface"): setpoints from DDS → CommandGate → device
+// The hardware bridge (docs/design.md "DDS interface"): setpoints from DDS → CommandGate → device
 // write; device read → state on DDS. ArmBridge speaks rt/dockplan/joint_setpoint and
 // rt/dockplan/joint_states (sensor_msgs layout); GantryBridge rt/dockplan/gantry_setpoint and
 // rt/dockplan/gantry_state. Both are cycled by their owner: `dockplan bridge` from a timer,

@@ -16,7 +16,7 @@
 
 namespace dockplan::hardware {
 
-/// The path of the mock-up's grasp point in the DS frame (DESIGN.md "Words", "Frames"):
+/// The path of the mock-up's grasp point in the DS frame (docs/design.md "Words", "Frames"):
 ///   p(t) = ref + u(t)·h + v0·w + s(t)·d,  s(t) = −start_distance + approach_speed·t,
 ///   u(t) = u0 + lateral_velocity·t + sway_amplitude·sin(2πt / sway_period).
 struct VehiclePath {

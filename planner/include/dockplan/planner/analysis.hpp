@@ -1,5 +1,5 @@
 #pragma once
-// The result of a dockability analysis in memory (DESIGN.md "Data flow" 1, "File formats"):
+// The result of a dockability analysis in memory (docs/design.md "Data flow" 1, "File formats"):
 // per approach direction the docking poses of every grid path, the dockability metric, the
 // feasible and guaranteed regions and the optimal approach paths. analysis.json is this, written.
 

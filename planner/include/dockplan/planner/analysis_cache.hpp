@@ -1,5 +1,5 @@
 #pragma once
-// A content-addressed cache of analysis results (issue 4, item 9): a second run with the same
+// A content-addressed cache of analysis results: a second run with the same
 // model (URDF, limits, SRDF), study and result-changing options reuses the files of the first.
 
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-// The files an analysis writes (DESIGN.md "File formats"): analysis.json (`dockplan.analysis/1`),
+// The files an analysis writes (docs/design.md "File formats"): analysis.json (`dockplan.analysis/1`),
 // summary.txt, dockability.svg (a panel per direction, the paper's Fig. 4) and
 // direction_<heading>_<pitch>.svg (guaranteed region and optimal paths, the paper's Fig. 5).
 

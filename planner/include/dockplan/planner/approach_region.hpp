@@ -1,5 +1,5 @@
 #pragma once
-// Feasible approach regions and the guaranteed region (DESIGN.md "Words") as connected sets of
+// Feasible approach regions and the guaranteed region (docs/design.md "Words") as connected sets of
 // grid paths.
 
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// The dockability analysis (DESIGN.md "Data flow" 1): for each direction of a study, every
+// The dockability analysis (docs/design.md "Data flow" 1): for each direction of a study, every
 // docking pose of every grid path, the metric, the regions and the optimal approach paths.
 
 #include <functional>

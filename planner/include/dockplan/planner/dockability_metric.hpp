@@ -1,5 +1,5 @@
 #pragma once
-// The dockability metric m(P) (DESIGN.md "Words"): the lateral speed the end effector can match
+// The dockability metric m(P) (docs/design.md "Words"): the lateral speed the end effector can match
 // from path P to every neighbouring path within the safety distance d_th.
 
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// Plans for directions the study did not analyse (DESIGN.md "Data flow" 2, "or on-demand
+// Plans for directions the study did not analyse (docs/design.md "Data flow" 2, "or on-demand
 // solve"): a query near a study direction is looked up; one farther out, but within a bound, is
 // solved by analysing that single direction with the study's grid, thresholds and policy (the
 // same dockability analysis, so its answer equals what the study would have given had it held

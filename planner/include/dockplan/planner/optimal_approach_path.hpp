@@ -1,5 +1,5 @@
 #pragma once
-// The optimal approach path of one direction (DESIGN.md "Words"), two ways: the paper's centre of
+// The optimal approach path of one direction (docs/design.md "Words"), two ways: the paper's centre of
 // the minimal enclosing circle of the guaranteed region Q, and the centre of the largest circle
 // inside Q. Both exact on the grid sample: the geometry runs on integer grid coordinates with
 // CGAL's exact kernels, and metres come only at the end.

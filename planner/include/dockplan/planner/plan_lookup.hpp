@@ -1,5 +1,5 @@
 #pragma once
-// Answers a plan query from an analysis (DESIGN.md "Data flow" 2): the analysed direction nearest
+// Answers a plan query from an analysis (docs/design.md "Data flow" 2): the analysed direction nearest
 // the query, its optimal approach paths, the nominal docking pose and the metric at the vehicle's
 // current offset. Planner terms, SI; the DDS service converts these to and from its messages.
 

@@ -1,6 +1,6 @@
 #pragma once
 // A dockability study: which approach directions, which grid of paths, which thresholds
-// (DESIGN.md "Words"). Loaded from YAML in degrees and metres; held here in SI.
+// (docs/design.md "Words"). Loaded from YAML in degrees and metres; held here in SI.
 
 #include <filesystem>
 #include <stdexcept>
@@ -18,7 +18,7 @@ class StudyError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// How a path with several docking poses is scored (DESIGN.md "Dockability metric").
+/// How a path with several docking poses is scored (docs/design.md "Dockability metric").
 enum class BranchPolicy {
   kBest,        ///< each pose of P; each neighbour uses its fastest-to-reach pose; best pose of P
   kContinuity,  ///< one pose per path, continued from its neighbour (the paper's)

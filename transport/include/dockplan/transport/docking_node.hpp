@@ -1,5 +1,5 @@
 #pragma once
-// The docking controller on DDS (DESIGN.md "Data flow" 3, "DDS interface"): reads
+// The docking controller on DDS (docs/design.md "Data flow" 3, "DDS interface"): reads
 // rt/dockplan/auv_state and rt/dockplan/joint_states into the controller, ticks it at a fixed
 // rate and publishes each setpoint on rt/dockplan/joint_setpoint, publishes
 // rt/dockplan/docking_status at every phase change and at the status rate, and serves the

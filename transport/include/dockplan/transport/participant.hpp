@@ -1,5 +1,5 @@
 #pragma once
-// The one place DDS participants come from (DESIGN.md "DDS interface"): the built-in loopback
+// The one place DDS participants come from (docs/design.md "DDS interface"): the built-in loopback
 // profile keeps every byte on this host; a deployment passes its own XML profile instead.
 
 #include <cstdint>

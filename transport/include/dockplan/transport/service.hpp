@@ -5,7 +5,7 @@
 // related_sample_identity = (requester's reply-reader GUID, request sequence number) as
 // rmw_fastrtps does, so ROS 2 clients match replies their way.
 //
-// First reply to another vendor's client (issue 14). A reliable, volatile reader of Cyclone DDS
+// First reply to another vendor's client. A reliable, volatile reader of Cyclone DDS
 // (and others that follow the same reading of the RTPS spec) decides where its history of a
 // newly matched writer ends and live data begins from the first HEARTBEAT it processes: every
 // sequence number up to that heartbeat's last one counts as old history, is acknowledged and never
@@ -52,7 +52,7 @@ namespace dockplan::transport {
 /// Settings of ServiceServer; defaults in brackets.
 struct ServiceServerOptions {
   /// How long a reply waits for the requester's reply reader to match (the service race of
-  /// notes/fastdds-2.9.md: the request can arrive before discovery has matched our reply writer
+  /// Fast DDS 2.9: the request can arrive before discovery has matched our reply writer
   /// to the requester's reader, and a volatile reader never gets a reply written before it
   /// matched), s [10]. The reply is held, not the service: it goes out when the reader matches;
   /// past the wait it is dropped and counted in unmatched_replies().

@@ -1,5 +1,5 @@
 #pragma once
-// Typed writers and readers of one topic, with the QoS of DESIGN.md's topic table and their
+// Typed writers and readers of one topic, with the QoS of docs/design.md's topic table and their
 // matched peers tracked, because Fast DDS 2.9 reports most failures only through return codes and
 // matched statuses (info logs are compiled out).
 

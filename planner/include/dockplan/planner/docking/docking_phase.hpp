@@ -1,5 +1,5 @@
 #pragma once
-// The docking phases as an explicit state machine (issue 9, item 3; DESIGN.md "Docking phases"):
+// The docking phases as an explicit state machine (docs/design.md "Docking phases"):
 // one table, in docking_phase.cpp, maps (phase, event) to the next phase and the reason.
 
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// Prediction (issue 9, item 2): where on the projection plane of the approach direction the
+// Prediction: where on the projection plane of the approach direction the
 // vehicle is and drifts to, when it will reach the grasp point, and which grid path of the
 // analysis that is (its metric m(P) and Q membership).
 

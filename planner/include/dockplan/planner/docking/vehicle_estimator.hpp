@@ -1,5 +1,5 @@
 #pragma once
-// Estimation (issue 9, item 2): a constant-velocity Kalman filter of the AUV's position and
+// Estimation: a constant-velocity Kalman filter of the AUV's position and
 // velocity in the DS frame, tolerant of 1 Hz acoustic fixes with latency, dropouts and outliers.
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// AUV state intake (issue 9, item 1): the vehicle's navigation samples as the planner sees them,
+// AUV state intake: the vehicle's navigation samples as the planner sees them,
 // and their validation. A rejected sample is counted and named, and never reaches the estimator.
 
 #include <array>

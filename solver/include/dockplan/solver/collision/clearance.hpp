@@ -19,7 +19,7 @@ namespace internal {
 struct ClearanceData;  // defined privately in solver/src
 }  // namespace internal
 
-/// Least distance (m) arm–DS and arm–arm that a docking pose keeps by default (issue 3).
+/// Least distance (m) arm–DS and arm–arm that a docking pose keeps by default.
 inline constexpr double kDefaultClearanceM = 0.02;
 
 /// A pair of collision bodies whose distance ClearanceModel checks. Body a always moves with the

@@ -1,6 +1,6 @@
 #pragma once
 // Docking-pose IK: joint configurations at which the TCP frame equals the AUV's grasp frame
-// somewhere along an approach path (DESIGN.md "Words").
+// somewhere along an approach path (docs/design.md "Words").
 
 #include <optional>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// The geometry of approach paths (DESIGN.md "Words", "Frames and conventions"): travel direction,
+// The geometry of approach paths (docs/design.md "Words", "Frames and conventions"): travel direction,
 // projection-plane basis, AUV body frame and the docked TCP (grasp) frame, all in the DS frame.
 
 #include <Eigen/Core>
