@@ -367,19 +367,26 @@ static int docking_status(dds_domainid_t domain, int timeout_ms) {
   return 0;
 }
 
-static int joint_states(dds_domainid_t domain, int wanted, int timeout_ms) {
-  const dds_entity_t participant = check("participant", dds_create_participant(domain, NULL, NULL));
-  const dds_entity_t topic = check("joint state topic",
-                                   dds_create_topic(participant, &sensor_msgs_msg_dds__JointState__desc,
-                                                    "rt/dockplan/joint_states", NULL, NULL));
+/* A best-effort, keep-last-1 reader of one topic (as the project's stream and state topics are
+ * written) with a waitset that wakes when a sample arrives. */
+static dds_entity_t stream_reader(dds_entity_t participant, const dds_topic_descriptor_t* type,
+                                  const char* topic_name, dds_entity_t* waitset) {
+  const dds_entity_t topic = check("topic", dds_create_topic(participant, type, topic_name, NULL, NULL));
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
-  const dds_entity_t reader = check("joint state reader", dds_create_reader(participant, topic, qos, NULL));
+  const dds_entity_t reader = check("reader", dds_create_reader(participant, topic, qos, NULL));
   dds_delete_qos(qos);
-  const dds_entity_t waitset = check("waitset", dds_create_waitset(participant));
-  const dds_entity_t readable = check("read condition", dds_create_readcondition(reader, DDS_ANY_STATE));
-  dds_waitset_attach(waitset, readable, 0);
+  *waitset = check("waitset", dds_create_waitset(participant));
+  dds_waitset_attach(*waitset, check("read condition", dds_create_readcondition(reader, DDS_ANY_STATE)), 0);
+  return reader;
+}
+
+static int joint_states(dds_domainid_t domain, int wanted, int timeout_ms) {
+  const dds_entity_t participant = check("participant", dds_create_participant(domain, NULL, NULL));
+  dds_entity_t waitset = 0;
+  const dds_entity_t reader =
+      stream_reader(participant, &sensor_msgs_msg_dds__JointState__desc, "rt/dockplan/joint_states", &waitset);
   sensor_msgs_msg_dds__JointState_ state;
   memset(&state, 0, sizeof state);
   void* samples[1] = {&state};
@@ -410,17 +417,9 @@ static int joint_states(dds_domainid_t domain, int wanted, int timeout_ms) {
  * last 1, as the planner writes it) prints N setpoints: seq, names, positions. */
 static int joint_setpoints(dds_domainid_t domain, int wanted, int timeout_ms) {
   const dds_entity_t participant = check("participant", dds_create_participant(domain, NULL, NULL));
-  const dds_entity_t topic = check("joint setpoint topic",
-                                   dds_create_topic(participant, &dockplan_msg_dds__JointSetpoint__desc,
-                                                    "rt/dockplan/joint_setpoint", NULL, NULL));
-  dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
-  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
-  const dds_entity_t reader = check("joint setpoint reader", dds_create_reader(participant, topic, qos, NULL));
-  dds_delete_qos(qos);
-  const dds_entity_t waitset = check("waitset", dds_create_waitset(participant));
-  const dds_entity_t readable = check("read condition", dds_create_readcondition(reader, DDS_ANY_STATE));
-  dds_waitset_attach(waitset, readable, 0);
+  dds_entity_t waitset = 0;
+  const dds_entity_t reader = stream_reader(participant, &dockplan_msg_dds__JointSetpoint__desc,
+                                            "rt/dockplan/joint_setpoint", &waitset);
   dockplan_msg_dds__JointSetpoint_ setpoint;
   memset(&setpoint, 0, sizeof setpoint);
   void* samples[1] = {&setpoint};
