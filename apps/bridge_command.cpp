@@ -8,10 +8,13 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "command.hpp"
 #include "dds_options.hpp"
@@ -36,18 +39,39 @@ struct BridgeArgs {
   double watchdog_s = 0.1;
   bool gantry = false;
   bool zero_order_hold = false;
+  std::vector<double> initial_position;  // deg (m for prismatic joints), URDF order; empty: 0 clamped
   DdsFlags dds;
 };
+
+// --initial-position in SI (rad, m), checked against the joint count; the devices check limits.
+std::vector<double> initial_position(const BridgeArgs& args, const solver::KinematicChain& chain) {
+  if (args.initial_position.empty()) return {};
+  if (args.initial_position.size() != chain.joints().size()) {
+    throw std::invalid_argument("--initial-position: " + std::to_string(args.initial_position.size()) +
+                                " values for the " + std::to_string(chain.joints().size()) + " joints of " +
+                                chain.model_name());
+  }
+  std::vector<double> q;
+  for (std::size_t i = 0; i < chain.joints().size(); ++i) {
+    const double v = args.initial_position[i];
+    if (!std::isfinite(v)) throw std::invalid_argument("--initial-position[" + std::to_string(i) + "]: must be finite");
+    q.push_back(chain.joints()[i].is_prismatic() ? v : v * std::numbers::pi / 180.0);
+  }
+  return q;
+}
 
 std::unique_ptr<hardware::AxisDevice> make_arm(const BridgeArgs& args, const solver::KinematicChain& chain) {
   auto axes = hardware::ArmAxes(chain);
   if (args.device == "mock") {
     if (!args.config.empty()) throw std::invalid_argument("--config: only for --device sim");
-    return std::make_unique<hardware::LoopbackDevice>(std::move(axes));
+    hardware::LoopbackOptions options;
+    options.initial_position = initial_position(args, chain);
+    return std::make_unique<hardware::LoopbackDevice>(std::move(axes), options);
   }
   if (args.device != "sim") throw std::invalid_argument("--device = " + args.device + ": must be sim or mock");
   const std::string config = args.config.empty() ? (models_dir() / "hitl_4dof.pid.yaml").string() : args.config;
-  return std::make_unique<hardware::SimulatedArm>(std::move(axes), hardware::LoadSimulatedArmConfig(config, args.preset));
+  return std::make_unique<hardware::SimulatedArm>(std::move(axes), hardware::LoadSimulatedArmConfig(config, args.preset),
+                                                  initial_position(args, chain));
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -55,7 +79,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 int bridge(const BridgeArgs& args) {
-  const transport::ParticipantOptions dds = args.dds.options();
+  const transport::ParticipantOptions dds = args.dds.options("bridge");
   if (!(args.rate_hz >= 1.0 && args.rate_hz <= 2000.0)) {
     throw std::invalid_argument("--rate = " + std::to_string(args.rate_hz) + ": must be in [1, 2000] Hz");
   }
@@ -158,6 +182,9 @@ Command add_bridge_command(CLI::App& app) {
   sub->add_flag("--gantry", args->gantry, "also bridge a gantry (rt/dockplan/gantry_setpoint, gantry_state)");
   sub->add_flag("--zero-order-hold", args->zero_order_hold,
                 "between setpoints keep the last position (default: advance it by the setpoint's velocity)");
+  sub->add_option("--initial-position", args->initial_position,
+                  "start joint positions of the device, deg (m for prismatic joints), in the URDF's joint order "
+                  "(default: every joint at 0 clamped into its limits)");
   add_dds_flags(sub, &args->dds);
   return {sub, [args]() { return bridge(*args); }};
 }

@@ -106,7 +106,7 @@ void follow(transport::Participant& participant, double seconds, bool json) {
 int run(const CommandArgs& args) {
   const std::uint8_t command = command_byte(args.command);
   check(args);
-  const transport::ParticipantOptions dds = args.dds.options();
+  const transport::ParticipantOptions dds = args.dds.options("operator");
   transport::Participant participant(dds, "dockplan command");
   transport::CommandClient client(participant);
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(

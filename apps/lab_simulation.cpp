@@ -148,14 +148,16 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
       std::max(0.5, 2.5 / scenario.sensor.rate_hz + scenario.sensor.latency_s);
   docking::DockingController controller(chain, analysis, clearance ? &*clearance : nullptr, controller_options);
 
-  // One participant per role.
-  transport::ParticipantOptions dds = options.dds;
-  transport::Participant planner_participant(dds, "sim planner");
-  transport::Participant bridge_participant(dds, "sim arm bridge");
-  transport::Participant gantry_participant(dds, "sim gantry");
-  transport::Participant sensor_participant(dds, "sim sensor");
-  transport::Participant operator_participant(dds, "sim operator");
-  transport::Participant logger_participant(dds, "sim logger");
+  // One participant per role; with DDS-Security each takes its role's enclave (the gantry and the
+  // logger, which reads setpoints, the bridge's; the sensor, which also moves the mock-up with
+  // the gantry, the vehicle's).
+  const transport::ParticipantOptions& dds = options.dds;
+  transport::Participant planner_participant(transport::ForEnclave(dds, "planner"), "sim planner");
+  transport::Participant bridge_participant(transport::ForEnclave(dds, "bridge"), "sim arm bridge");
+  transport::Participant gantry_participant(transport::ForEnclave(dds, "bridge"), "sim gantry");
+  transport::Participant sensor_participant(transport::ForEnclave(dds, "vehicle"), "sim sensor");
+  transport::Participant operator_participant(transport::ForEnclave(dds, "operator"), "sim operator");
+  transport::Participant logger_participant(transport::ForEnclave(dds, "bridge"), "sim logger");
 
   transport::DockingNodeOptions node_options;
   node_options.rate_hz = options.control_rate_hz;
@@ -169,7 +171,7 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   hardware::BridgeOptions gantry_options;
   gantry_options.gate.watchdog_s = 0.1;
   hardware::GantryBridge gantry_bridge(gantry_participant, *gantry, gantry_options);
-  transport::Writer<msg::GantrySetpointPubSubType> scenario_writer(gantry_participant, transport::topics::kGantrySetpoint,
+  transport::Writer<msg::GantrySetpointPubSubType> scenario_writer(sensor_participant, transport::topics::kGantrySetpoint,
                                                                    transport::qos::kState);
   Latest<msg::GantryStatePubSubType> sensor_truth(sensor_participant, transport::topics::kGantryState,
                                                   transport::qos::kState);

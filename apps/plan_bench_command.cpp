@@ -25,6 +25,7 @@
 #include "command.hpp"
 #include "dds_options.hpp"
 #include "latency_stats.hpp"
+#include "plan_load.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
 
@@ -46,6 +47,11 @@ struct BenchArgs {
   std::string study;
   std::string cache;
   double timeout_s = 1.0;
+  // Load mode (plan_load.hpp): set by --clients or --seconds.
+  int clients = 0;
+  double seconds = 0.0;
+  int service_pid = 0;
+  double setpoint_rate_hz = 0.0;
   DdsFlags dds;
 };
 
@@ -73,6 +79,7 @@ class ServiceProcess {
   ServiceProcess(const ServiceProcess&) = delete;
   ServiceProcess& operator=(const ServiceProcess&) = delete;
   bool running() const { return waitpid(pid_, nullptr, WNOHANG) == 0; }
+  pid_t pid() const { return pid_; }
 
  private:
   pid_t pid_ = -1;
@@ -143,14 +150,39 @@ std::vector<std::string> serve_args(const BenchArgs& args, int domain, bool fixe
   if (!args.model.empty()) out.insert(out.end(), {"--model", args.model});
   if (!args.study.empty()) out.insert(out.end(), {"--study", args.study});
   if (!args.cache.empty()) out.insert(out.end(), {"--cache", args.cache});
+  if (!args.dds.security.empty()) out.insert(out.end(), {"--security", args.dds.security});
   if (fixed_reply) out.emplace_back("--fixed-reply");
   return out;
 }
 
+int load(const BenchArgs& args) {
+  if (args.start_service && !args.dds.profile_file.empty()) {
+    throw std::invalid_argument("--start-service runs on the loopback profile: drop --dds-profile");
+  }
+  PlanLoadOptions options;
+  options.clients = args.clients > 0 ? args.clients : 16;
+  options.seconds = args.seconds > 0.0 ? args.seconds : 60.0;
+  options.timeout_s = args.timeout_s;
+  options.service_pid = static_cast<pid_t>(args.service_pid);
+  options.setpoint_rate_hz = args.setpoint_rate_hz;
+  options.dds = args.dds.options();
+  options.where = args.dds.describe();
+  options.json = args.json;
+  std::unique_ptr<ServiceProcess> service;
+  if (args.start_service) {
+    if (args.service_pid != 0) throw std::invalid_argument("--service-pid: not with --start-service (its child is sampled)");
+    service = std::make_unique<ServiceProcess>(serve_args(args, args.dds.domain, false));
+    options.service_pid = service->pid();
+    connect(transport::ForEnclave(options.dds, "operator"), args.dds.domain, service.get(), 600.0);
+  }
+  return RunPlanLoad(options);
+}
+
 int bench(const BenchArgs& args) {
+  if (args.clients != 0 || args.seconds != 0.0) return load(args);
   if (args.requests < 1) throw std::invalid_argument("--requests = " + std::to_string(args.requests) + ": must be >= 1");
   if (args.warmup < 0) throw std::invalid_argument("--warmup = " + std::to_string(args.warmup) + ": must be >= 0");
-  const transport::ParticipantOptions options = args.dds.options();
+  const transport::ParticipantOptions options = args.dds.options("operator");
   if (args.start_service && !args.dds.profile_file.empty()) {
     throw std::invalid_argument("--start-service runs on the loopback profile: drop --dds-profile");
   }
@@ -219,6 +251,12 @@ Command add_plan_bench_command(CLI::App& app) {
   sub->add_option("--model", args->model, "with --start-service: the model to serve");
   sub->add_option("--study", args->study, "with --start-service: the study to analyse");
   sub->add_option("--cache", args->cache, "with --start-service: the analysis cache folder");
+  sub->add_option("--clients", args->clients,
+                  "load mode: this many concurrent clients ask for --seconds (default 16 when --seconds is given)");
+  sub->add_option("--seconds", args->seconds, "load mode: how long, s (default 60 when --clients is given)");
+  sub->add_option("--service-pid", args->service_pid, "load mode: sample this service process's RSS every second");
+  sub->add_option("--setpoint-rate", args->setpoint_rate_hz,
+                  "load mode: time the controller's rt/dockplan/joint_setpoint stream against this rate, Hz");
   add_dds_flags(sub, &args->dds);
   return {sub, [args]() { return bench(*args); }};
 }

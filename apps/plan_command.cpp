@@ -127,7 +127,7 @@ int plan(const PlanArgs& args) {
   const std::string invalid = planner::PlanLookup::validate(query);
   if (!invalid.empty()) throw std::invalid_argument(invalid);
 
-  transport::Participant participant(args.dds.options(), "dockplan plan");
+  transport::Participant participant(args.dds.options("operator"), "dockplan plan");
   transport::PlanClient client(participant);
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(args.timeout_s));

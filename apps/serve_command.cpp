@@ -105,7 +105,7 @@ std::string on_demand_description(double bound_deg) {
 }
 
 int serve(const ServeArgs& args) {
-  const transport::ParticipantOptions dds = args.dds.options();  // flags checked before any work
+  const transport::ParticipantOptions dds = args.dds.options("planner");  // flags checked before any work
   if (!(args.max_direction_error_deg >= 0.0 && args.max_direction_error_deg <= 180.0)) {
     throw std::invalid_argument("--max-direction-error-deg = " +
                                 std::to_string(args.max_direction_error_deg) + ": must be in [0, 180]");

@@ -140,8 +140,8 @@ std::vector<double> period_errors(const ServoBenchArgs& args, const Setup& setup
   const ScriptedVehicle vehicle = bench_vehicle(controller, setup.chain, direction, args.dds_seconds + 60.0);
 
   transport::ParticipantOptions dds = args.dds.options();
-  transport::Participant planner_participant(dds, "servo-bench planner");
-  transport::Participant bridge_participant(dds, "servo-bench bridge");
+  transport::Participant planner_participant(transport::ForEnclave(dds, "planner"), "servo-bench planner");
+  transport::Participant bridge_participant(transport::ForEnclave(dds, "bridge"), "servo-bench bridge");
   std::mutex mutex;
   std::vector<double> arrivals;
   arrivals.reserve(static_cast<std::size_t>(rate_hz * (args.dds_seconds + 60.0)));

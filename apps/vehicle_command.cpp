@@ -77,7 +77,7 @@ int run(const VehicleArgs& args) {
   const auto direction = solver::ApproachDirection::FromDegrees(args.heading_deg, args.pitch_deg);
   const auto chain = solver::KinematicChain::FromUrdfFile(args.model, {});
   const Eigen::Vector3d p_DR = chain.X_R_fixed(args.reference_link).translation();
-  const transport::ParticipantOptions dds = args.dds.options();
+  const transport::ParticipantOptions dds = args.dds.options("vehicle");
 
   sigset_t signals = block_stop_signals();
   transport::Participant participant(dds, "dockplan vehicle");

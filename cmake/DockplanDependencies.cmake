@@ -14,6 +14,8 @@ find_package(orocos_kdl REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(Threads REQUIRED)
+# DDS-Security enclave checks (transport/src/participant_security.cpp): the OpenSSL Fast DDS uses.
+find_package(OpenSSL 3 REQUIRED)
 
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge)
 

@@ -9,7 +9,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libceres-dev coinor-libipopt-dev
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev liborocos-kdl-dev
-  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
+  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless libssl-dev openssl
   cyclonedds-dev cyclonedds-tools
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev librapidcheck-dev

@@ -6,4 +6,6 @@ dockplan_module(transport
     dockplan::idl
     fastrtps
     fastcdr
-    Threads::Threads)
+    Threads::Threads
+  PRIVATE_DEPENDS
+    OpenSSL::Crypto)

@@ -1,6 +1,7 @@
 // The participant factory: the loopback profile, or a user's XML profile.
 
 #include "dockplan/transport/participant.hpp"
+#include "dockplan/transport/participant_security.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -80,6 +81,9 @@ const char* to_string(LoopbackTransport transport) {
 }
 
 void Validate(const ParticipantOptions& options) {
+  if (!options.security_dir.empty() && !std::filesystem::is_directory(options.security_dir)) {
+    throw TransportError("security: '" + options.security_dir + "' is not a folder");
+  }
   if (options.domain_id < 0 || options.domain_id > kMaxDomainId) {
     throw TransportError("domain: " + std::to_string(options.domain_id) + " is outside [0, " +
                          std::to_string(kMaxDomainId) + "]");
@@ -166,6 +170,10 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
     qos = ProfileParticipantQos(options);
     if (qos.name().to_string().empty()) qos.name(name);
   }
+  if (!options.security_dir.empty()) {
+    AddSecurity(CheckEnclave(options.security_dir), &qos);
+    enclave_ = options.security_dir;
+  }
   if (qos.wire_protocol().participant_id < 0) {
     participant_id_ = participant_ids().acquire();
     qos.wire_protocol().participant_id = participant_id_;
@@ -175,7 +183,10 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
     if (participant_id_ >= 0) participant_ids().release(participant_id_);
     throw TransportError("participant '" + name + "': Fast DDS refused to create it on domain " +
                          std::to_string(options.domain_id) +
-                         " (transport or profile settings; Fast DDS logs errors only)");
+                         (enclave_.empty()
+                              ? std::string(" (transport or profile settings; Fast DDS logs errors only)")
+                              : " (DDS-Security with enclave '" + enclave_ +
+                                    "' passed dockplan's checks; Fast DDS logs errors only)"));
   }
   dds::PublisherQos publisher_qos;
   dds::SubscriberQos subscriber_qos;
@@ -193,6 +204,11 @@ Participant::~Participant() {
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   if (participant_id_ >= 0) participant_ids().release(participant_id_);
+}
+
+ParticipantOptions ForEnclave(ParticipantOptions options, const std::string& role) {
+  if (!options.security_dir.empty()) options.security_dir = ResolveEnclave(options.security_dir, role);
+  return options;
 }
 
 dds::Topic* Participant::topic(const std::string& name, dds::TopicDataType* type) {

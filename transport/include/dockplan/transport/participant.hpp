@@ -40,6 +40,10 @@ struct ParticipantOptions {
   std::string profile_file;   ///< Fast DDS XML profiles file; empty: the loopback profile [""]
   /// Participant profile (profile_name attribute) in profile_file ["dockplan_participant"].
   std::string profile_name = "dockplan_participant";
+  /// DDS-Security: an SROS2 enclave folder (transport/participant_security.hpp, docs/security.md);
+  /// its checked files turn on authentication, access control and encryption, with either
+  /// profile. Empty: no security [""].
+  std::string security_dir;
   /// The rest applies to the loopback profile only (an XML profile says its own).
   LoopbackTransport transport = LoopbackTransport::kSharedMemory;  ///< [kSharedMemory]
   /// Participants per host that unicast discovery on 127.0.0.1 can find (Fast DDS's
@@ -77,6 +81,8 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   int domain_id() const { return domain_id_; }
+  /// The enclave folder DDS-Security runs with; empty when it is off.
+  const std::string& enclave() const { return enclave_; }
 
   /// The topic of that name, created (and its type registered) on first use. type is taken over.
   /// Throws TransportError when the name is taken by another type.
@@ -88,11 +94,17 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   int domain_id_ = 0;
+  std::string enclave_;
   int participant_id_ = -1;  // chosen by the factory (see participant.cpp), -1 when the profile set it
 };
 
-/// Validates options (domain range, profile file exists, periods) and throws TransportError
-/// naming the field and the value.
+/// Validates options (domain range, profile file exists, periods, security folder exists) and
+/// throws TransportError naming the field and the value.
 void Validate(const ParticipantOptions& options);
+
+/// options with security_dir resolved to the enclave of `role` ("planner", "bridge", "operator",
+/// "vehicle"): a security_dir that is an enclave stays; a keystore folder gives its `role`
+/// sub-folder (ResolveEnclave). Unchanged without security.
+ParticipantOptions ForEnclave(ParticipantOptions options, const std::string& role);
 
 }  // namespace dockplan::transport

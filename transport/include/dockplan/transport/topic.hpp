@@ -97,7 +97,13 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
     writer_ = participant.publisher()->create_datawriter(topic, WriterQos(topic_qos), this,
                                                          eprosima::fastdds::dds::StatusMask::
                                                              publication_matched());
-    if (writer_ == nullptr) throw TransportError("writer of '" + name + "': creation failed");
+    if (writer_ == nullptr) {
+      throw TransportError("writer of '" + name + "': creation failed" +
+                           (participant.enclave().empty()
+                                ? std::string()
+                                : " (DDS-Security: enclave '" + participant.enclave() +
+                                      "' may not publish it?)"));
+    }
   }
   ~Writer() override { participant_.publisher()->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
@@ -149,7 +155,13 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     mask << eprosima::fastdds::dds::StatusMask::liveliness_changed();
     if (on_sample_) mask << eprosima::fastdds::dds::StatusMask::data_available();
     reader_ = participant.subscriber()->create_datareader(topic, ReaderQos(topic_qos), this, mask);
-    if (reader_ == nullptr) throw TransportError("reader of '" + name + "': creation failed");
+    if (reader_ == nullptr) {
+      throw TransportError("reader of '" + name + "': creation failed" +
+                           (participant.enclave().empty()
+                                ? std::string()
+                                : " (DDS-Security: enclave '" + participant.enclave() +
+                                      "' may not subscribe to it?)"));
+    }
   }
   ~Reader() override { participant_.subscriber()->delete_datareader(reader_); }
   Reader(const Reader&) = delete;

@@ -1,0 +1,31 @@
+#pragma once
+// `dockplan plan-bench --clients N --seconds S`: a plan service under load. N clients (threads,
+// one participant) ask as fast as their replies come for S seconds; every reply is checked against
+// its request (id, and the grid path of the client's own offset), so a lost or crossed reply is
+// counted, not just slow. Optionally the service's RSS is sampled (/proc/PID/status) and the
+// setpoint stream of a docking controller running beside it is timed.
+
+#include <sys/types.h>
+
+#include <string>
+
+#include "dockplan/transport/participant.hpp"
+
+namespace dockplan::apps {
+
+struct PlanLoadOptions {
+  int clients = 16;                ///< concurrent clients, [1, 64]
+  double seconds = 60.0;           ///< measuring time, s, (0, 3600]
+  double timeout_s = 1.0;          ///< per request; a reply later than this is lost
+  pid_t service_pid = 0;           ///< sample this process's RSS every second; 0: none
+  double setpoint_rate_hz = 0.0;   ///< time rt/dockplan/joint_setpoint against this rate; 0: off
+  transport::ParticipantOptions dds;  ///< security_dir unresolved: clients take "operator", the setpoint reader "bridge"
+  std::string where;               ///< what the output says about the DDS setup
+  bool json = false;
+};
+
+/// Runs the load and prints its figures; 0 when no reply was lost or crossed, 1 otherwise.
+/// Throws std::invalid_argument naming the option for a bad value.
+int RunPlanLoad(const PlanLoadOptions& options);
+
+}  // namespace dockplan::apps
