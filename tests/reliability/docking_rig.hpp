@@ -158,17 +158,20 @@ class CycledBridge {
     std::lock_guard lock(mutex_);
     return received_;
   }
-  /// Blocks until pred(cycles) holds or the timeout passes; true if it held.
-  bool wait_until(const std::function<bool(const std::vector<Cycle>&)>& pred, std::chrono::seconds timeout) {
+  /// Blocks until pred() holds or the timeout passes; true if it held. pred runs without the
+  /// rig's lock (it may call cycles() and received()).
+  static bool wait_until(const std::function<bool()>& pred, std::chrono::seconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
-      {
-        std::lock_guard lock(mutex_);
-        if (pred(cycles_)) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (pred()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;
+  }
+  /// The newest cycle (a default one before the first).
+  Cycle last_cycle() {
+    std::lock_guard lock(mutex_);
+    return cycles_.empty() ? Cycle{0.0, true, std::nan(""), 0, {}} : cycles_.back();
   }
 
  private:

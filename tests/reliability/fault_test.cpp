@@ -25,6 +25,8 @@
 #include "dockplan/transport/docking_node.hpp"
 #include "dockplan/transport/plan_service.hpp"
 #include "scripted_vehicle.hpp"
+#include "sensor_msgs/msg/JointState.h"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
 #include "shm_guard.hpp"
 #include "small_analysis.hpp"
 #include "test_domain.hpp"
@@ -40,7 +42,10 @@ using testing::CycledBridge;
 using testing::StatusRecorder;
 
 constexpr double kRateHz = 100.0;     // the controller's and the bridges' rate
-constexpr double kWatchdogS = 0.1;    // the bridges' watchdog
+// Timeouts well above a loaded machine's scheduling stalls (the suite runs tests in parallel on
+// two cores): a stall must not look like the fault under test.
+constexpr double kWatchdogS = 0.3;            // the bridges' watchdog
+constexpr double kJointStateTimeoutS = 1.0;   // the controller's
 constexpr double kSpeedMps = 0.4;     // the vehicle's approach speed
 constexpr double kLeadS = 60.0;       // START this long before capture: servoing all test long
 
@@ -50,11 +55,11 @@ class FaultTest : public ::testing::Test {
  protected:
   void TearDown() override { shm.check(); }
 
-  std::unique_ptr<Child> serve(double state_timeout_s = 0.5) {
+  std::unique_ptr<Child> serve(double state_timeout_s = 1.0) {
     return std::make_unique<Child>(std::vector<std::string>{
         DOCKPLAN_EXECUTABLE, "serve", "--study", docking_study(), "--domain", d, "--on-demand-bound-deg", "0",
         "--rate", std::to_string(kRateHz), "--state-timeout", std::to_string(state_timeout_s),
-        "--joint-state-timeout", "0.25"});
+        "--joint-state-timeout", std::to_string(kJointStateTimeoutS)});
   }
   std::unique_ptr<Child> bridge_process() {
     return std::make_unique<Child>(std::vector<std::string>{
@@ -71,9 +76,19 @@ class FaultTest : public ::testing::Test {
   }
   // Kills a child with SIGKILL, its /dev/shm segments noted for the guard (Child removes them).
   void kill9(std::unique_ptr<Child>& child) {
-    child->note_segments();
+    if (child->noted_segments().empty()) child->note_segments();
     shm.watch(*child);
     child.reset();
+  }
+  // Notes a child's own segments once it is up and before any later child starts (a later
+  // child's segment, which this one maps too, must not be removed when this one is killed).
+  void noted_when_up(Child& child) {
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(200ms);
+      child.note_segments();
+      if (!child.noted_segments().empty()) break;
+    }
   }
   // The service's optimal path of 180°/0°, where the vehicles go.
   void ask_plan(transport::PlanClient& plans) {
@@ -109,6 +124,27 @@ transport::ParticipantOptions on(int domain) {
   return o;
 }
 
+// The writers of rt/dockplan/joint_states seen so far (one per bridge process).
+class JointStateWriters {
+ public:
+  explicit JointStateWriters(transport::Participant& participant)
+      : reader_(participant, transport::topics::kJointStates, transport::qos::kState,
+                [this](sensor_msgs::msg::JointState&, const eprosima::fastdds::dds::SampleInfo& info) {
+                  std::lock_guard lock(mutex_);
+                  const auto guid = info.sample_identity.writer_guid();
+                  if (std::find(writers_.begin(), writers_.end(), guid) == writers_.end()) writers_.push_back(guid);
+                }) {}
+  std::size_t writers() {
+    std::lock_guard lock(mutex_);
+    return writers_.size();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<eprosima::fastrtps::rtps::GUID_t> writers_;
+  transport::Reader<sensor_msgs::msg::JointStatePubSubType> reader_;
+};
+
 // Every setpoint within the position, velocity and acceleration limits, and consecutive ones
 // (sequence numbers one apart, from one writer) at most one tick's limit step apart.
 void expect_within_limits(const std::vector<CycledBridge::Received>& setpoints,
@@ -137,16 +173,21 @@ void expect_within_limits(const std::vector<CycledBridge::Received>& setpoints,
 // kill -9 of the bridge's process while servoing: the controller's joint states go stale →
 // FALLBACK with that reason. A new bridge process: RESET and START work again.
 TEST_F(FaultTest, BridgeKilledMidServoingFallsBackAndARestartedBridgeServesAgain) {
-  auto service = serve();
+  // This process's participants first: a child started later maps their segments, and killing
+  // it removes only what it created.
   transport::Participant participant(on(domain), "fault test operator");
+  auto service = serve();
   StatusRecorder status(participant);
+  JointStateWriters joint_states(participant);
   transport::CommandClient commands(participant);
   transport::PlanClient plans(participant);
   ASSERT_TRUE(commands.wait_for_service(300s)) << "serve did not come up";
   ask_plan(plans);
   if (HasFatalFailure()) return;
   auto bridge = bridge_process();
+  noted_when_up(*bridge);
   auto vehicle = vehicle_process();
+  noted_when_up(*vehicle);
   std::this_thread::sleep_for(1s);
 
   const auto started = start(commands);
@@ -161,6 +202,11 @@ TEST_F(FaultTest, BridgeKilledMidServoingFallsBackAndARestartedBridgeServesAgain
   EXPECT_NE(fallback.reason().find("joint states stale"), std::string::npos) << fallback.reason();
 
   bridge = bridge_process();
+  // The new bridge's joint states flow before RESET and START (the controller accepts START on
+  // the dead bridge's last state and would fall back in PREPARATION at once).
+  ASSERT_TRUE(CycledBridge::wait_until([&] { return joint_states.writers() >= 2; }, 30s))
+      << "no joint states from the restarted bridge";
+  std::this_thread::sleep_for(500ms);
   const auto reset = commands.send(R::RESET, 0.0, 0.0, 10s);
   ASSERT_EQ(reset.call, transport::CallStatus::kOk);
   EXPECT_TRUE(reset.accepted) << reset.message;
@@ -188,9 +234,9 @@ TEST_F(FaultTest, BridgeKilledMidServoingFallsBackAndARestartedBridgeServesAgain
 // service publishes IDLE to this late reader (transient local), and its first setpoint after
 // START starts from the measured joint state: no jump beyond one tick's limit step.
 TEST_F(FaultTest, ServiceKilledMidServoingTheBridgeHoldsAndARestartContinuesFromTheMeasuredState) {
-  auto service = serve();
   transport::Participant participant(on(domain), "fault test operator");
   transport::Participant bridge_participant(on(domain), "fault test bridge");
+  auto service = serve();
   CycledBridge bridge(bridge_participant, chain, kRateHz, kWatchdogS);
   StatusRecorder status(participant);
   transport::CommandClient commands(participant);
@@ -198,18 +244,20 @@ TEST_F(FaultTest, ServiceKilledMidServoingTheBridgeHoldsAndARestartContinuesFrom
   ASSERT_TRUE(commands.wait_for_service(300s)) << "serve did not come up";
   ask_plan(plans);
   if (HasFatalFailure()) return;
+  noted_when_up(*service);
   auto vehicle = vehicle_process();
+  noted_when_up(*vehicle);
   std::this_thread::sleep_for(1s);
   const auto started = start(commands);
   ASSERT_TRUE(started.accepted) << started.message;
   ASSERT_TRUE(status.wait_for(C::SERVOING, 60s)) << status.describe();
   const auto streaming = bridge.counters().received;
-  ASSERT_TRUE(bridge.wait_until([&](const auto& c) { return !c.empty() && c.back().received >= streaming + 50 && !c.back().holding; }, 10s))
+  ASSERT_TRUE(CycledBridge::wait_until([&] { const auto c = bridge.last_cycle(); return c.received >= streaming + 50 && !c.holding; }, 20s))
       << "the setpoints do not stream while servoing";
 
   const double killed_at = bridge.seconds();
   kill9(service);
-  ASSERT_TRUE(bridge.wait_until([&](const auto& c) { return !c.empty() && c.back().t_s > killed_at && c.back().holding; }, 10s))
+  ASSERT_TRUE(CycledBridge::wait_until([&] { const auto c = bridge.last_cycle(); return c.t_s > killed_at && c.holding; }, 10s))
       << "the bridge never held after the service died";
   std::this_thread::sleep_for(500ms);  // the hold goes on
   {
@@ -243,7 +291,7 @@ TEST_F(FaultTest, ServiceKilledMidServoingTheBridgeHoldsAndARestartContinuesFrom
   const auto restarted = start(commands);
   ASSERT_TRUE(restarted.accepted) << restarted.message;
   ASSERT_TRUE(status.wait_for(C::PREPARATION, 30s, mark)) << status.describe();
-  ASSERT_TRUE(bridge.wait_until([&](const auto&) {
+  ASSERT_TRUE(CycledBridge::wait_until([&] {
     const auto r = bridge.received();
     return std::count_if(r.begin(), r.end(), [&](const auto& s) { return s.writer != old_writer && s.t_s > start_at; }) > 20;
   }, 30s)) << "no setpoints from the restarted service";
@@ -281,9 +329,9 @@ TEST_F(FaultTest, ServiceKilledMidServoingTheBridgeHoldsAndARestartContinuesFrom
 // first three, counts the bad stamps as rejected, and falls back on the stale state after the jump.
 TEST_F(FaultTest, VehicleStateDropoutsBurstsReorderedStampsAndAClockJumpBack) {
   constexpr double kStateTimeoutS = 1.0;
-  auto service = serve(kStateTimeoutS);
   transport::Participant participant(on(domain), "fault test operator");
   transport::Participant bridge_participant(on(domain), "fault test bridge");
+  auto service = serve(kStateTimeoutS);
   CycledBridge bridge(bridge_participant, chain, kRateHz, kWatchdogS);
   StatusRecorder status(participant);
   transport::CommandClient commands(participant);

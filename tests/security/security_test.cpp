@@ -89,7 +89,7 @@ class SecurityTest : public ::testing::Test {
   static std::string enclave(const std::string& name) { return (enclaves() / name).string(); }
   // A copy of an enclave to break.
   fs::path copy_of(const std::string& name) {
-    const fs::path to = work / ("broken-" + name);
+    const fs::path to = work / ("broken-" + name + "-" + std::to_string(++copies));
     fs::copy(enclaves() / name, to, fs::copy_options::recursive);
     return to;
   }
@@ -115,6 +115,7 @@ class SecurityTest : public ::testing::Test {
   }
 
   int domain = testing::claim_test_domain();
+  int copies = 0;
   fs::path work;
   testing::ShmGuard shm;
 
