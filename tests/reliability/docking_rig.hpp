@@ -120,6 +120,7 @@ class CycledBridge {
   struct Received {
     double t_s;  ///< arrival, s since the bridge started
     std::uint64_t seq;
+    double stamp_s;  ///< the setpoint's stamp: its tick on the controller's clock
     eprosima::fastrtps::rtps::GUID_t writer;
     std::vector<double> position, velocity, acceleration;
   };
@@ -133,7 +134,7 @@ class CycledBridge {
         setpoints_(participant, transport::topics::kJointSetpoint, transport::qos::kStream,
                    [this](msg::JointSetpoint& sp, const eprosima::fastdds::dds::SampleInfo& info) {
                      std::lock_guard lock(mutex_);
-                     received_.push_back({seconds(), sp.seq(), info.sample_identity.writer_guid(), sp.position(),
+                     received_.push_back({seconds(), sp.seq(), transport::FromStamp(sp.stamp()), info.sample_identity.writer_guid(), sp.position(),
                                           sp.velocity(), sp.acceleration()});
                    }),
         period_s_(1.0 / rate_hz) {

@@ -124,6 +124,21 @@ transport::ParticipantOptions on(int domain) {
   return o;
 }
 
+// Samples of rt/dockplan/auv_state seen here: the vehicle process is discovered and streaming.
+class VehicleSamples {
+ public:
+  explicit VehicleSamples(transport::Participant& participant)
+      : reader_(participant, transport::topics::kAuvState, transport::qos::kStream,
+                [this](msg::AuvState&, const eprosima::fastdds::dds::SampleInfo&) { ++count_; }) {}
+  bool wait_for(std::uint64_t count, std::chrono::seconds timeout) {
+    return CycledBridge::wait_until([&] { return count_.load() >= count; }, timeout);
+  }
+
+ private:
+  std::atomic<std::uint64_t> count_{0};
+  transport::Reader<msg::AuvStatePubSubType> reader_;
+};
+
 // The writers of rt/dockplan/joint_states seen so far (one per bridge process).
 class JointStateWriters {
  public:
@@ -146,7 +161,8 @@ class JointStateWriters {
 };
 
 // Every setpoint within the position, velocity and acceleration limits, and consecutive ones
-// (sequence numbers one apart, from one writer) at most one tick's limit step apart.
+// (sequence numbers one apart, from one writer) at most one tick's limit step apart: the step the
+// limits allow over the tick between their stamps (a late tick on a loaded machine is longer).
 void expect_within_limits(const std::vector<CycledBridge::Received>& setpoints,
                           const std::vector<hardware::AxisSpec>& axes) {
   const double dt = 1.0 / kRateHz;
@@ -161,9 +177,12 @@ void expect_within_limits(const std::vector<CycledBridge::Received>& setpoints,
       EXPECT_LE(std::abs(s.acceleration[i]), axes[i].max_acceleration + 1e-9) << axes[i].name << " seq " << s.seq;
     }
     if (k == 0 || setpoints[k - 1].writer != s.writer || setpoints[k - 1].seq + 1 != s.seq) continue;
+    const double tick = std::max(dt, s.stamp_s - setpoints[k - 1].stamp_s);
     for (std::size_t i = 0; i < axes.size(); ++i) {
-      const double step = axes[i].max_velocity * dt + 0.5 * axes[i].max_acceleration * dt * dt + 1e-9;
-      EXPECT_LE(std::abs(s.position[i] - setpoints[k - 1].position[i]), step) << axes[i].name << " seq " << s.seq;
+      const double step = axes[i].max_velocity * tick + 0.5 * axes[i].max_acceleration * tick * tick + 1e-9;
+      EXPECT_LE(std::abs(s.position[i] - setpoints[k - 1].position[i]), step)
+          << axes[i].name << " seq " << s.seq << ", tick " << tick << " s";
+      if (::testing::Test::HasFailure()) return;
     }
     ++checked;
   }
@@ -186,14 +205,18 @@ TEST_F(FaultTest, BridgeKilledMidServoingFallsBackAndARestartedBridgeServesAgain
   if (HasFatalFailure()) return;
   auto bridge = bridge_process();
   noted_when_up(*bridge);
+  VehicleSamples vehicle_samples(participant);
   auto vehicle = vehicle_process();
   noted_when_up(*vehicle);
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(vehicle_samples.wait_for(5, 30s)) << "the vehicle's states do not flow";
+  std::this_thread::sleep_for(1s);  // the service has them too
 
   const auto started = start(commands);
   ASSERT_EQ(started.call, transport::CallStatus::kOk);
   ASSERT_TRUE(started.accepted) << started.message;
   ASSERT_TRUE(status.wait_for(C::SERVOING, 60s)) << status.describe();
+  std::this_thread::sleep_for(1500ms);
+  ASSERT_EQ(status.latest().phase(), C::SERVOING) << "not servoing steadily before the kill: " << status.describe();
 
   const std::size_t mark = status.size();
   kill9(bridge);
@@ -245,9 +268,11 @@ TEST_F(FaultTest, ServiceKilledMidServoingTheBridgeHoldsAndARestartContinuesFrom
   ask_plan(plans);
   if (HasFatalFailure()) return;
   noted_when_up(*service);
+  VehicleSamples vehicle_samples(participant);
   auto vehicle = vehicle_process();
   noted_when_up(*vehicle);
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(vehicle_samples.wait_for(5, 30s)) << "the vehicle's states do not flow";
+  std::this_thread::sleep_for(1s);  // the service has them too
   const auto started = start(commands);
   ASSERT_TRUE(started.accepted) << started.message;
   ASSERT_TRUE(status.wait_for(C::SERVOING, 60s)) << status.describe();
@@ -278,6 +303,10 @@ TEST_F(FaultTest, ServiceKilledMidServoingTheBridgeHoldsAndARestartContinuesFrom
     }
     RecordProperty("hold_after_last_setpoint_s", std::to_string(hold->t_s - hold->last_setpoint_s));
   }
+  // The dead service stays matched until its lease (3 s) ends; a request sent to it before then
+  // would be lost. Restart after that, as an operator would see the service gone first.
+  std::this_thread::sleep_until(std::chrono::steady_clock::now() +
+                                std::chrono::duration<double>(std::max(0.0, killed_at + 4.0 - bridge.seconds())));
   const auto old_setpoints = bridge.received();
   ASSERT_FALSE(old_setpoints.empty());
   const auto old_writer = old_setpoints.back().writer;
