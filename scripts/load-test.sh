@@ -67,13 +67,14 @@ sleep 2
 operator=("${sec[@]}")
 "$exe" command start --heading 180 --pitch 0 --timeout 30 --domain "$domain" "${operator[@]}" >&2
 sleep 5  # preparation: the arm moves to the nominal pose, then servoing
-"$exe" command reset --timeout 5 --domain "$domain" "${operator[@]}" --json 2>/dev/null | grep -q SERVOING \
-  || echo "load-test.sh: note: a RESET probe did not report SERVOING (see the phase at the end)" >&2
+# A RESET while servoing is refused and names the phase: a probe that changes nothing.
+{ "$exe" command reset --timeout 5 --domain "$domain" "${operator[@]}" --json 2>/dev/null || true; } | grep -q SERVOING \
+  || echo "load-test.sh: note: not SERVOING yet when the load starts (see the phase at the end)" >&2
 
 echo "load-test.sh: plan-bench --clients $clients --seconds $seconds, security $([ "$security" = 1 ] && echo on || echo off), load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 status=0
 "$exe" plan-bench --clients "$clients" --seconds "$seconds" --service-pid "$serve_pid" --setpoint-rate 1000 \
   --json "${dds[@]}" || status=$?
-"$exe" command reset --timeout 5 --domain "$domain" "${operator[@]}" --json 2>/dev/null \
-  | sed 's/^/load-test.sh: phase at the end (RESET refused while servoing): /' >&2 || true
+{ "$exe" command reset --timeout 5 --domain "$domain" "${operator[@]}" --json 2>/dev/null || true; } \
+  | sed 's/^/load-test.sh: phase at the end (a RESET probe, refused while servoing): /' >&2
 exit "$status"
