@@ -1,24 +1,58 @@
 #include "ipopt_application.hpp"
 
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+
 namespace dockplan::solver::internal {
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> new_ipopt_application() {
+namespace {
+
+// The one lock: see ipopt_application.hpp. Never destroyed, so a session destroyed during static
+// or thread-local destruction at exit still finds it.
+std::mutex& ipopt_mutex() {
+  static std::mutex* const m = new std::mutex;
+  return *m;
+}
+
+}  // namespace
+
+IpoptSession::IpoptSession(const std::function<void(Ipopt::OptionsList&)>& options) {
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("option_file_name", "");
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
-  return app;
-}
-
-void initialize_ipopt(Ipopt::IpoptApplication& app) {
-  const Ipopt::ApplicationReturnStatus status = app.Initialize();
+  options(*app->Options());
+  const Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status != Ipopt::Solve_Succeeded) {
+    // `app` is released here, still under the lock.
     throw std::runtime_error("Ipopt initialisation failed: " + std::string(ipopt_status_name(status)) +
                              " (status " + std::to_string(static_cast<int>(status)) + ")");
   }
+  app_ = app;
+}
+
+IpoptSession::~IpoptSession() {
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
+  app_ = nullptr;
+}
+
+IpoptRun IpoptSession::optimize(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp) { return run(tnlp, false); }
+
+IpoptRun IpoptSession::reoptimize(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp) { return run(tnlp, true); }
+
+IpoptRun IpoptSession::run(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, bool reuse) {
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
+  IpoptRun result;
+  result.status = reuse ? app_->ReOptimizeTNLP(tnlp) : app_->OptimizeTNLP(tnlp);
+  result.outcome = ipopt_outcome(result.status);
+  const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
+  if (Ipopt::IsValid(stats)) result.iterations = stats->IterationCount();
+  return result;
 }
 
 IpoptOutcome ipopt_outcome(Ipopt::ApplicationReturnStatus status) {

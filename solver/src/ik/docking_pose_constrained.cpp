@@ -2,14 +2,11 @@
 
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <vector>
 
-#include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
 #include "ipopt_application.hpp"
-#include "ipopt_mutex.hpp"
 
 namespace dockplan::solver::internal {
 namespace {
@@ -211,19 +208,16 @@ class DockingNlp : public Ipopt::TNLP {
   std::vector<double> jacobian_;
 };
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application() {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new_ipopt_application();
-  app->Options()->SetNumericValue("tol", 1e-10);
-  app->Options()->SetNumericValue("constr_viol_tol", 1e-11);
-  app->Options()->SetIntegerValue("max_iter", 200);
-  app->Options()->SetNumericValue("bound_push", 1e-8);
-  app->Options()->SetNumericValue("bound_frac", 1e-8);
+void set_options(Ipopt::OptionsList& o) {
+  o.SetNumericValue("tol", 1e-10);
+  o.SetNumericValue("constr_viol_tol", 1e-11);
+  o.SetIntegerValue("max_iter", 200);
+  o.SetNumericValue("bound_push", 1e-8);
+  o.SetNumericValue("bound_frac", 1e-8);
   // Monotone barrier from a small μ: the seed is usually near a solution, and the adaptive
   // strategy's extra linear solves cost more than they save on a problem this small.
-  app->Options()->SetStringValue("mu_strategy", "monotone");
-  app->Options()->SetNumericValue("mu_init", 1e-2);
-  initialize_ipopt(*app);
-  return app;
+  o.SetStringValue("mu_strategy", "monotone");
+  o.SetNumericValue("mu_init", 1e-2);
 }
 
 }  // namespace
@@ -234,13 +228,13 @@ ConstrainedSolve solve_docking_ipopt(const KinematicChain& chain, const Clearanc
                                      const DockingPoseOptions& options) {
   Ipopt::SmartPtr<DockingNlp> nlp =
       new DockingNlp(chain, clearance, target, seed, reference, weights, options.clearance_m);
-  // MUMPS, Ipopt's only linear solver in Debian, keeps global state: one solve at a time.
-  const std::lock_guard<std::mutex> lock(ipopt_mutex());
-  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app = make_application();
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  // One session per thread (the solver is shared between threads; the session's lock serialises
+  // the solves anyway). Its destructor, at thread exit, takes the lock like every other use.
+  thread_local IpoptSession session(set_options);
+  const IpoptRun run = session.optimize(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
   ConstrainedSolve result = nlp->result;
-  result.status = static_cast<int>(status);
-  result.outcome = ipopt_outcome(status);
+  result.status = static_cast<int>(run.status);
+  result.outcome = run.outcome;
   // finalize_solution is not called when Ipopt fails before iterating: the status decides.
   result.solved = result.solved && result.outcome == IpoptOutcome::kSolved;
   return result;

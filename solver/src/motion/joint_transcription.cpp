@@ -3,26 +3,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <mutex>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
-#include <IpIpoptApplication.hpp>
-#include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "motion/condensed_nlp.hpp"
 #include "motion/full_state_nlp.hpp"
 #include "ipopt_application.hpp"
-#include "ipopt_mutex.hpp"
 
 namespace dockplan::solver::internal {
 namespace {
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(
-    const TranscriptionSolver::Settings& settings, bool condensed);
+std::unique_ptr<IpoptSession> make_session(const TranscriptionSolver::Settings& settings,
+                                           bool condensed);
 
 // Condensed problems of different shapes alternate from solve to solve (which joints need rows
 // depends on the move): one application per recent shape keeps each one's structures for
@@ -30,16 +27,16 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(
 constexpr std::size_t kCondensedShapes = 6;
 
 struct CondensedEntry {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  std::unique_ptr<IpoptSession> session;
   Ipopt::SmartPtr<CondensedNlp> nlp;
-  bool solved = false;       // nlp has been optimised by app (ReOptimizeTNLP allowed)
+  bool solved = false;       // nlp has been optimised by session (ReOptimizeTNLP allowed)
   std::uint64_t used = 0;    // for least-recently-used replacement
 };
 
 }  // namespace
 
 struct TranscriptionSolver::Impl {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  std::unique_ptr<IpoptSession> session;
   // The last problem's NLP of each formulation, reused when the shape repeats; ReOptimizeTNLP
   // only accepts the TNLP that the application optimised last.
   Ipopt::SmartPtr<FullStateNlp> nlp;
@@ -57,7 +54,7 @@ struct TranscriptionSolver::Impl {
       }
     }
     if (condensed.size() < kCondensedShapes) {
-      condensed.push_back({make_application(settings, true), nullptr, false, 0});
+      condensed.push_back({make_session(settings, true), nullptr, false, 0});
     }
     CondensedEntry& e = *std::min_element(
         condensed.begin(), condensed.end(),
@@ -68,68 +65,59 @@ struct TranscriptionSolver::Impl {
     return e;
   }
 
-  static Ipopt::ApplicationReturnStatus run(Ipopt::IpoptApplication& app,
-                                            const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, bool reuse,
-                                            TranscriptionSolution* solution) {
-    Ipopt::ApplicationReturnStatus status;
-    {
-      const std::lock_guard<std::mutex> lock(ipopt_mutex());
-      status = reuse ? app.ReOptimizeTNLP(tnlp) : app.OptimizeTNLP(tnlp);
-    }
-    solution->ipopt_status = static_cast<int>(status);
+  static void run(IpoptSession& session, const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, bool reuse,
+                  TranscriptionSolution* solution) {
+    const IpoptRun run = reuse ? session.reoptimize(tnlp) : session.optimize(tnlp);
+    solution->ipopt_status = static_cast<int>(run.status);
     // finalize_solution's verdict holds only when the run itself succeeded (it is not called at
     // all when Ipopt fails before iterating).
-    solution->converged = solution->converged && ipopt_outcome(status) == IpoptOutcome::kSolved;
+    solution->converged = solution->converged && run.outcome == IpoptOutcome::kSolved;
     ++solution->solves;
-    const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
-    if (Ipopt::IsValid(stats)) solution->iterations += stats->IterationCount();
-    return status;
+    solution->iterations += run.iterations;
   }
 };
 
 namespace {
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(
-    const TranscriptionSolver::Settings& settings, bool condensed) {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new_ipopt_application();
-  Ipopt::OptionsList& o = *app->Options();
-  o.SetNumericValue("tol", settings.tolerance);
-  // The trajectory is rebuilt from the accelerations, so the dynamics residual becomes the final
-  // state's error: hold it tighter than the optimality tolerance.
-  o.SetNumericValue("constr_viol_tol", settings.constraint_tolerance);
-  o.SetIntegerValue("max_iter", settings.max_iterations);
-  // Simple bounds are the joint limits: never relax them, even by round-off.
-  o.SetNumericValue("bound_relax_factor", 0.0);
-  // A warm start near the optimum: a small fixed barrier schedule beats the adaptive one, whose
-  // quality-function search costs more than the iterations it saves on problems this size.
-  o.SetStringValue("mu_strategy", "monotone");
-  o.SetNumericValue("mu_init", 1e-3);
-  // Iterative refinement only when the residual test asks for it: one back-solve fewer per
-  // iteration (about 15 % of a warm-started solve here).
-  o.SetIntegerValue("min_refinement_steps", 0);
-  // MUMPS' default 1000 % workspace over-allocation is page-fault time on every factorisation.
-  o.SetIntegerValue("mumps_mem_percent", 5);
-  o.SetStringValue("hessian_approximation", settings.exact_hessian ? "exact" : "limited-memory");
-  if (condensed) {
-    // Each MUMPS call costs a fixed ~0.05 ms beyond its arithmetic here (MUMPS 5.5 sizes its whole
-    // save/restore structure on every call), so calls are what a solve spends: start the equality
-    // multipliers at zero instead of a least-squares solve of their own. The condensed system is
-    // small and well scaled (rad, s): AMD ordering and no MUMPS scaling save the analysis and the
-    // per-factorisation scaling pass (about 15 % of the instructions of a solve, measured with
-    // callgrind; iterations and T unchanged over the benchmark's cases).
-    o.SetNumericValue("constr_mult_init_max", 0.0);
-    o.SetIntegerValue("mumps_pivot_order", 0);
-    o.SetIntegerValue("mumps_scaling", 0);
-  }
-  initialize_ipopt(*app);
-  return app;
+std::unique_ptr<IpoptSession> make_session(const TranscriptionSolver::Settings& settings,
+                                           bool condensed) {
+  return std::make_unique<IpoptSession>([&](Ipopt::OptionsList& o) {
+    o.SetNumericValue("tol", settings.tolerance);
+    // The trajectory is rebuilt from the accelerations, so the dynamics residual becomes the final
+    // state's error: hold it tighter than the optimality tolerance.
+    o.SetNumericValue("constr_viol_tol", settings.constraint_tolerance);
+    o.SetIntegerValue("max_iter", settings.max_iterations);
+    // Simple bounds are the joint limits: never relax them, even by round-off.
+    o.SetNumericValue("bound_relax_factor", 0.0);
+    // A warm start near the optimum: a small fixed barrier schedule beats the adaptive one, whose
+    // quality-function search costs more than the iterations it saves on problems this size.
+    o.SetStringValue("mu_strategy", "monotone");
+    o.SetNumericValue("mu_init", 1e-3);
+    // Iterative refinement only when the residual test asks for it: one back-solve fewer per
+    // iteration (about 15 % of a warm-started solve here).
+    o.SetIntegerValue("min_refinement_steps", 0);
+    // MUMPS' default 1000 % workspace over-allocation is page-fault time on every factorisation.
+    o.SetIntegerValue("mumps_mem_percent", 5);
+    o.SetStringValue("hessian_approximation", settings.exact_hessian ? "exact" : "limited-memory");
+    if (condensed) {
+      // Each MUMPS call costs a fixed ~0.05 ms beyond its arithmetic here (MUMPS 5.5 sizes its whole
+      // save/restore structure on every call), so calls are what a solve spends: start the equality
+      // multipliers at zero instead of a least-squares solve of their own. The condensed system is
+      // small and well scaled (rad, s): AMD ordering and no MUMPS scaling save the analysis and the
+      // per-factorisation scaling pass (about 15 % of the instructions of a solve, measured with
+      // callgrind; iterations and T unchanged over the benchmark's cases).
+      o.SetNumericValue("constr_mult_init_max", 0.0);
+      o.SetIntegerValue("mumps_pivot_order", 0);
+      o.SetIntegerValue("mumps_scaling", 0);
+    }
+  });
 }
 
 }  // namespace
 
 TranscriptionSolver::TranscriptionSolver(const Settings& settings) : impl_(new Impl) {
   impl_->settings = settings;
-  impl_->app = make_application(settings, false);
+  impl_->session = make_session(settings, false);
 }
 
 TranscriptionSolver::~TranscriptionSolver() = default;
@@ -163,7 +151,7 @@ TranscriptionSolution TranscriptionSolver::solve(const TranscriptionProblem& pro
       attempt.solves = solution.solves;
       attempt.iterations = solution.iterations;
       entry.nlp->attach(&problem, &joint_of_slot, &attempt);
-      Impl::run(*entry.app, Ipopt::GetRawPtr(entry.nlp), entry.solved, &attempt);
+      Impl::run(*entry.session, Ipopt::GetRawPtr(entry.nlp), entry.solved, &attempt);
       entry.nlp->attach(nullptr, nullptr, nullptr);
       entry.solved = true;
       attempt.position_rows_joints = static_cast<int>(std::count_if(
@@ -178,7 +166,7 @@ TranscriptionSolution TranscriptionSolver::solve(const TranscriptionProblem& pro
   const bool reuse = Ipopt::IsValid(impl_->nlp) && impl_->nlp->same_structure(problem);
   if (!reuse) impl_->nlp = new FullStateNlp(problem, impl_->settings.exact_hessian);
   impl_->nlp->attach(&problem, &solution);
-  Impl::run(*impl_->app, Ipopt::GetRawPtr(impl_->nlp), reuse, &solution);
+  Impl::run(*impl_->session, Ipopt::GetRawPtr(impl_->nlp), reuse, &solution);
   impl_->nlp->attach(nullptr, nullptr);
   return solution;
 }

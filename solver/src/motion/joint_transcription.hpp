@@ -95,8 +95,9 @@ struct TranscriptionSolution {
   int position_rows_joints = 0;  ///< condensed: joints that carried position rows
 };
 
-/// Owns one configured IpoptApplication (print_level 0) and solves problems with it. Not
-/// thread-safe; one per thread.
+/// Owns configured Ipopt sessions (ipopt_application.hpp: each use, its destruction included,
+/// holds the process's Ipopt lock) and solves problems with them. Not thread-safe: one owner
+/// thread at a time.
 class TranscriptionSolver {
  public:
   struct Settings {
