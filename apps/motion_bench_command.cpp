@@ -52,8 +52,8 @@ solver::JointVector random_configuration(const solver::MotionLimits& limits, dou
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   solver::JointVector q(limits.dof());
   for (int i = 0; i < limits.dof(); ++i) {
-    const double middle = 0.5 * (limits.lower[i] + limits.upper[i]);
-    const double half = 0.5 * fraction * (limits.upper[i] - limits.lower[i]);
+    const double middle = 0.5 * (limits.lower()[i] + limits.upper()[i]);
+    const double half = 0.5 * fraction * (limits.upper()[i] - limits.lower()[i]);
     q[i] = middle + (2.0 * unit(rng) - 1.0) * half;
   }
   return q;
@@ -91,7 +91,7 @@ struct PointToPoint {
 PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLimits& limits) {
   solver::TimeOptimalOptions options = args.transcription.options();
   solver::MotionLimits motion_limits = limits;
-  if (args.jerk_ratio > 0.0) motion_limits.jerk = args.jerk_ratio * limits.acceleration;
+  if (args.jerk_ratio > 0.0) motion_limits = limits.WithJerk(args.jerk_ratio * limits.acceleration());
   solver::TimeOptimalMotion motion(motion_limits, options);
   std::mt19937_64 rng(args.seed);
   PointToPoint out;
@@ -104,7 +104,7 @@ PointToPoint bench_point_to_point(const BenchArgs& args, const solver::MotionLim
       std::uniform_real_distribution<double> speed(-args.v0_fraction, args.v0_fraction);
       input.q0 = random_configuration(limits, 0.7, rng);
       input.v0 = solver::JointVector(limits.dof());
-      for (int i = 0; i < limits.dof(); ++i) input.v0[i] = speed(rng) * limits.velocity[i];
+      for (int i = 0; i < limits.dof(); ++i) input.v0[i] = speed(rng) * limits.velocity()[i];
     }
     solver::SynchronizedProfile profile;
     out.analytic.push_back(analytic_ns(limits, input, &profile));

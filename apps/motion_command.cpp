@@ -105,7 +105,7 @@ int run(const MotionArgs& args) {
   if (!(args.sample_period_s > 0.0)) throw std::invalid_argument("--period must be > 0 s");
 
   solver::MotionLimits limits = solver::MotionLimits::FromChain(chain);
-  if (!args.jerk.empty()) limits.jerk = to_si(args.jerk, chain, args.radians, "--jerk");
+  if (!args.jerk.empty()) limits = limits.WithJerk(to_si(args.jerk, chain, args.radians, "--jerk"));
   solver::SynchronizedProfile profile;
   std::string message;
   if (solver::synchronized_profile(limits, input, &profile, &message) != solver::MotionResult::kOk) {

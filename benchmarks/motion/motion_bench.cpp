@@ -29,10 +29,10 @@ std::vector<MotionInput> requests(bool moving) {
   for (int c = 0; c < 64; ++c) {
     MotionInput in{JointVector(L.dof()), JointVector::Zero(L.dof()), JointVector(L.dof()), {}};
     for (int i = 0; i < L.dof(); ++i) {
-      const double mid = 0.5 * (L.lower[i] + L.upper[i]), half = 0.4 * (L.upper[i] - L.lower[i]);
+      const double mid = 0.5 * (L.lower()[i] + L.upper()[i]), half = 0.4 * (L.upper()[i] - L.lower()[i]);
       in.q0[i] = mid + unit(rng) * half;
       in.qf[i] = mid + unit(rng) * half;
-      if (moving) in.v0[i] = 0.5 * unit(rng) * L.velocity[i];
+      if (moving) in.v0[i] = 0.5 * unit(rng) * L.velocity()[i];
     }
     out.push_back(in);
   }
@@ -69,7 +69,7 @@ void BM_IpoptTimeOptimal(benchmark::State& state) {
   options.segments = static_cast<int>(state.range(0));
   options.formulation = state.range(1) == 0 ? Formulation::kCondensed : Formulation::kFullState;
   MotionLimits L = limits();
-  if (state.range(2) > 0) L.jerk = static_cast<double>(state.range(2)) * L.acceleration;
+  if (state.range(2) > 0) L = L.WithJerk(static_cast<double>(state.range(2)) * L.acceleration());
   TimeOptimalMotion motion(L, options);
   MotionOutput out;
   std::size_t c = 0;

@@ -106,8 +106,8 @@ std::string motion_answers() {
   auto random_q = [&] {
     JointVector q(limits.dof());
     for (int i = 0; i < limits.dof(); ++i) {
-      const double mid = 0.5 * (limits.lower[i] + limits.upper[i]);
-      const double half = 0.25 * (limits.upper[i] - limits.lower[i]);
+      const double mid = 0.5 * (limits.lower()[i] + limits.upper()[i]);
+      const double half = 0.25 * (limits.upper()[i] - limits.lower()[i]);
       q[i] = std::uniform_real_distribution<double>(mid - half, mid + half)(rng);
     }
     return q;

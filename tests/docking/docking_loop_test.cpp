@@ -185,11 +185,11 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
     // Simulated time runs faster than Ipopt: wait for a re-plan as for the preparation.
     while (controller.replan_solving()) std::this_thread::yield();
     for (int i = 0; i < 5; ++i) {
-      const bool ok = setpoint.q[i] >= limits.lower[i] && setpoint.q[i] <= limits.upper[i] &&
-                      std::abs(setpoint.qd[i]) <= limits.velocity[i] * (1 + 1e-12) &&
-                      std::abs(setpoint.qdd[i]) <= limits.acceleration[i] * (1 + 1e-12) &&
+      const bool ok = setpoint.q[i] >= limits.lower()[i] && setpoint.q[i] <= limits.upper()[i] &&
+                      std::abs(setpoint.qd[i]) <= limits.velocity()[i] * (1 + 1e-12) &&
+                      std::abs(setpoint.qdd[i]) <= limits.acceleration()[i] * (1 + 1e-12) &&
                       std::abs(setpoint.qd[i] - qd_prev[i]) <=
-                          limits.acceleration[i] * dt * (1 + 1e-9);
+                          limits.acceleration()[i] * dt * (1 + 1e-9);
       record.limit_violations += ok ? 0 : 1;
     }
     qd_prev = setpoint.qd;
@@ -555,8 +555,8 @@ TEST(DockingLoop, AbortHoldsThenRetreatsToTheNominalPoseWithinLimits) {
   for (int k = 30; k < 1000; ++k) {
     controller.tick(k * kDt, &sp);
     for (int i = 0; i < 5; ++i) {
-      ASSERT_LE(std::abs(sp.qd[i]), limits.velocity[i] * (1 + 1e-12));
-      ASSERT_LE(std::abs(sp.qd[i] - v_prev[i]), limits.acceleration[i] * kDt * (1 + 1e-9));
+      ASSERT_LE(std::abs(sp.qd[i]), limits.velocity()[i] * (1 + 1e-12));
+      ASSERT_LE(std::abs(sp.qd[i] - v_prev[i]), limits.acceleration()[i] * kDt * (1 + 1e-9));
     }
     v_prev = sp.qd;
     joints.q = sp.q;
@@ -700,10 +700,10 @@ TEST(DockingLoop, ListenersCommandsAndTheTickRunConcurrently) {
       last_seq = sp.seq;
       for (int i = 0; i < 5; ++i) {
         ASSERT_TRUE(std::isfinite(sp.q[i]) && std::isfinite(sp.qd[i]) && std::isfinite(sp.qdd[i]));
-        ASSERT_GE(sp.q[i], limits.lower[i]);
-        ASSERT_LE(sp.q[i], limits.upper[i]);
-        ASSERT_LE(std::abs(sp.qd[i]), limits.velocity[i] * (1 + 1e-12));
-        ASSERT_LE(std::abs(sp.qdd[i]), limits.acceleration[i] * (1 + 1e-12));
+        ASSERT_GE(sp.q[i], limits.lower()[i]);
+        ASSERT_LE(sp.q[i], limits.upper()[i]);
+        ASSERT_LE(std::abs(sp.qd[i]), limits.velocity()[i] * (1 + 1e-12));
+        ASSERT_LE(std::abs(sp.qdd[i]), limits.acceleration()[i] * (1 + 1e-12));
       }
       const std::lock_guard lock(arm_mutex);
       arm.q = sp.q;

@@ -75,7 +75,7 @@ bool run_episode(const std::vector<std::uint8_t>& actions, std::uint64_t seed, T
   joints.q = solver::JointVector::Map(nominal.q.data(), n);
   const double spread = unit(rng) < 0.3 ? 1.0 : 0.05;  // some episodes start far from nominal
   for (int i = 0; i < n; ++i) {
-    joints.q[i] = std::clamp(joints.q[i] + spread * (2.0 * unit(rng) - 1.0), L.lower[i], L.upper[i]);
+    joints.q[i] = std::clamp(joints.q[i] + spread * (2.0 * unit(rng) - 1.0), L.lower()[i], L.upper()[i]);
   }
   joints.qd = solver::JointVector::Zero(n);
 
@@ -148,15 +148,15 @@ bool run_episode(const std::vector<std::uint8_t>& actions, std::uint64_t seed, T
       const char* what = nullptr;
       if (!std::isfinite(sp.q[i]) || !std::isfinite(sp.qd[i]) || !std::isfinite(sp.qdd[i])) {
         what = "NaN/Inf";
-      } else if (sp.q[i] < L.lower[i] || sp.q[i] > L.upper[i]) {
+      } else if (sp.q[i] < L.lower()[i] || sp.q[i] > L.upper()[i]) {
         what = "position";
-      } else if (std::abs(sp.qd[i]) > L.velocity[i] * (1.0 + 1e-12)) {
+      } else if (std::abs(sp.qd[i]) > L.velocity()[i] * (1.0 + 1e-12)) {
         what = "velocity";
-      } else if (std::abs(sp.qdd[i]) > L.acceleration[i] * (1.0 + 1e-12)) {
+      } else if (std::abs(sp.qdd[i]) > L.acceleration()[i] * (1.0 + 1e-12)) {
         what = "acceleration";
       } else if (have_last &&
-                 std::abs(sp.qd[i] - last_qd[i]) > L.acceleration[i] * std::max(dt_step, 0.0) * (1.0 + 1e-9) + 1e-12 &&
-                 std::abs(sp.qd[i] - last_qd[i]) > L.acceleration[i] * 4.0 * kDt * (1.0 + 1e-9)) {
+                 std::abs(sp.qd[i] - last_qd[i]) > L.acceleration()[i] * std::max(dt_step, 0.0) * (1.0 + 1e-9) + 1e-12 &&
+                 std::abs(sp.qd[i] - last_qd[i]) > L.acceleration()[i] * 4.0 * kDt * (1.0 + 1e-9)) {
         what = "velocity change between setpoints";
       }
       if (what != nullptr) {

@@ -79,7 +79,7 @@ TEST(Interception, CatchesDriftingVehiclesOnTheGraspFrame) {
 double least_norm_speed_ratio(const JointVector& q, const Eigen::Vector3d& v) {
   Jacobian J;
   motion_chain().jacobian(q.data(), &J);
-  const Eigen::MatrixXd A = J.topRows<3>() * motion_limits().velocity.asDiagonal();
+  const Eigen::MatrixXd A = J.topRows<3>() * motion_limits().velocity().asDiagonal();
   const Eigen::VectorXd y = A.transpose() * (A * A.transpose()).ldlt().solve(v);
   return y.cwiseAbs().maxCoeff();
 }

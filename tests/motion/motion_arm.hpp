@@ -3,6 +3,8 @@
 
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/solver/motion/motion_input.hpp"
@@ -26,23 +28,20 @@ inline solver::JointVector random_q(std::mt19937_64& rng, double fraction = 1.0)
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   solver::JointVector q(L.dof());
   for (int i = 0; i < L.dof(); ++i) {
-    q[i] = 0.5 * (L.lower[i] + L.upper[i]) + unit(rng) * 0.5 * fraction * (L.upper[i] - L.lower[i]);
+    q[i] = 0.5 * (L.lower()[i] + L.upper()[i]) + unit(rng) * 0.5 * fraction * (L.upper()[i] - L.lower()[i]);
   }
   return q;
 }
 
 /// A limits value for hand-computed cases: every joint vmax, amax and [-10, 10] rad.
 inline solver::MotionLimits uniform_limits(int dof, double vmax, double amax) {
-  solver::MotionLimits L;
-  L.lower = solver::JointVector::Constant(dof, -10.0);
-  L.upper = solver::JointVector::Constant(dof, 10.0);
-  L.velocity = solver::JointVector::Constant(dof, vmax);
-  L.acceleration = solver::JointVector::Constant(dof, amax);
-  for (int i = 0; i < dof; ++i) {
-    L.names.push_back(std::string(1, static_cast<char>('a' + i)));
-    L.prismatic.push_back(false);
-  }
-  return L;
+  std::vector<std::string> names;
+  for (int i = 0; i < dof; ++i) names.push_back(std::string(1, static_cast<char>('a' + i)));
+  return solver::MotionLimits(solver::JointVector::Constant(dof, -10.0),
+                              solver::JointVector::Constant(dof, 10.0),
+                              solver::JointVector::Constant(dof, vmax),
+                              solver::JointVector::Constant(dof, amax), std::move(names),
+                              std::vector<bool>(static_cast<std::size_t>(dof), false));
 }
 
 }  // namespace dockplan::testing

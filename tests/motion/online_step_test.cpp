@@ -38,11 +38,11 @@ void expect_within_limits(const MotionLimits& L, const JointVector& v_before, co
                           double dt) {
   for (int i = 0; i < L.dof(); ++i) {
     ASSERT_TRUE(std::isfinite(out.q[i]) && std::isfinite(out.qd[i]) && std::isfinite(out.qdd[i]));
-    ASSERT_GE(out.q[i], L.lower[i]);
-    ASSERT_LE(out.q[i], L.upper[i]);
-    ASSERT_LE(std::abs(out.qd[i]), L.velocity[i] * (1.0 + 1e-12));
-    ASSERT_LE(std::abs(out.qdd[i]), L.acceleration[i] * (1.0 + 1e-12));
-    ASSERT_LE(std::abs(out.qd[i] - v_before[i]), L.acceleration[i] * dt * (1.0 + 1e-9) + 1e-12)
+    ASSERT_GE(out.q[i], L.lower()[i]);
+    ASSERT_LE(out.q[i], L.upper()[i]);
+    ASSERT_LE(std::abs(out.qd[i]), L.velocity()[i] * (1.0 + 1e-12));
+    ASSERT_LE(std::abs(out.qdd[i]), L.acceleration()[i] * (1.0 + 1e-12));
+    ASSERT_LE(std::abs(out.qd[i] - v_before[i]), L.acceleration()[i] * dt * (1.0 + 1e-9) + 1e-12)
         << "joint " << i;
   }
 }
@@ -105,8 +105,8 @@ TEST(OnlineStep, BrakesBeforeThePositionLimitForATargetRunningIntoIt) {
   OnlineStep step(L, kDt);
   JointVector q = JointVector::Zero(L.dof());
   JointVector qd = JointVector::Zero(L.dof());
-  JointVector target = L.upper;
-  JointVector target_qd = L.velocity;  // still pushing at the limit
+  JointVector target = L.upper();
+  JointVector target_qd = L.velocity();  // still pushing at the limit
   OnlineOutput out;
   for (int k = 0; k < 2000; ++k) {
     step.update(input_from(q, qd, target, target_qd), &out);
@@ -115,7 +115,7 @@ TEST(OnlineStep, BrakesBeforeThePositionLimitForATargetRunningIntoIt) {
     q = out.q;
     qd = out.qd;
   }
-  EXPECT_LT((q - L.upper).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT((q - L.upper()).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(qd.cwiseAbs().maxCoeff(), 1e-9);
 }
 
@@ -125,7 +125,7 @@ TEST(OnlineStep, NonFiniteTargetOrDtHoldsWithACode) {
   const double inf = std::numeric_limits<double>::infinity();
   OnlineStep step(L, kDt);
   JointVector q = JointVector::Zero(L.dof());
-  JointVector qd = 0.5 * L.velocity;
+  JointVector qd = 0.5 * L.velocity();
   JointVector target = JointVector::Constant(L.dof(), nan);
   OnlineOutput out;
   EXPECT_EQ(step.update(input_from(q, qd, target, JointVector::Zero(L.dof())), &out),
@@ -142,7 +142,7 @@ TEST(OnlineStep, NonFiniteTargetOrDtHoldsWithACode) {
   const JointVector last_q = out.q;
   EXPECT_EQ(step.update(input_from(JointVector::Constant(L.dof(), nan), qd, q, qd), &out),
             OnlineResult::kInvalidInput);
-  EXPECT_LT((out.q - last_q).cwiseAbs().maxCoeff(), L.velocity.maxCoeff() * kDt);
+  EXPECT_LT((out.q - last_q).cwiseAbs().maxCoeff(), L.velocity().maxCoeff() * kDt);
 }
 
 // Random safe start states, random targets (some NaN, some far outside the limits, some moving
@@ -157,7 +157,7 @@ TEST(OnlineStep, RandomInputsNeverLeaveALimit) {
     OnlineStep step(L, kDt);
     JointVector q = random_q(rng, 1.0);
     JointVector qd = JointVector::Zero(L.dof());
-    for (int i = 0; i < L.dof(); ++i) qd[i] = (2.0 * unit(rng) - 1.0) * L.velocity[i];
+    for (int i = 0; i < L.dof(); ++i) qd[i] = (2.0 * unit(rng) - 1.0) * L.velocity()[i];
     step.make_safe(&q, &qd);
     ASSERT_TRUE(step.braking_safe(q, qd));
     JointVector target = random_q(rng, 1.4);
@@ -167,7 +167,7 @@ TEST(OnlineStep, RandomInputsNeverLeaveALimit) {
       if (r < 0.05) target = random_q(rng, 1.4);  // jumps, sometimes beyond the limits
       if (r < 0.02) target[static_cast<int>(unit(rng) * L.dof()) % L.dof()] = nan;
       if (r > 0.97) {
-        for (int i = 0; i < L.dof(); ++i) target_qd[i] = (4.0 * unit(rng) - 2.0) * L.velocity[i];
+        for (int i = 0; i < L.dof(); ++i) target_qd[i] = (4.0 * unit(rng) - 2.0) * L.velocity()[i];
       }
       const double dt = unit(rng) < 0.01 ? (unit(rng) < 0.5 ? nan : 1.0) : kDt * (0.5 + unit(rng));
       OnlineOutput out;
@@ -185,9 +185,7 @@ TEST(OnlineStep, RandomInputsNeverLeaveALimit) {
 
 // Jerk limits at jerk_ratio × the acceleration limits.
 MotionLimits jerk_limits(double jerk_ratio) {
-  MotionLimits L = motion_limits();
-  L.jerk = jerk_ratio * L.acceleration;
-  return L;
+  return motion_limits().WithJerk(jerk_ratio * motion_limits().acceleration());
 }
 
 // With jerk limits, over random states, moving and jumping targets (sometimes beyond the limits
@@ -205,7 +203,7 @@ TEST(OnlineStep, JerkLimitedRandomInputsNeverLeaveALimit) {
       ASSERT_TRUE(step.jerk_limited());
       JointVector q = random_q(rng, 1.0);
       JointVector qd = JointVector::Zero(L.dof());
-      for (int i = 0; i < L.dof(); ++i) qd[i] = (2.0 * unit(rng) - 1.0) * L.velocity[i];
+      for (int i = 0; i < L.dof(); ++i) qd[i] = (2.0 * unit(rng) - 1.0) * L.velocity()[i];
       step.make_safe(&q, &qd);
       JointVector qdd = JointVector::Zero(L.dof());
       JointVector target = random_q(rng, 1.4);
@@ -215,7 +213,7 @@ TEST(OnlineStep, JerkLimitedRandomInputsNeverLeaveALimit) {
         if (r < 0.05) target = random_q(rng, 1.4);
         if (r < 0.02) target[static_cast<int>(unit(rng) * L.dof()) % L.dof()] = nan;
         if (r > 0.97) {
-          for (int i = 0; i < L.dof(); ++i) target_qd[i] = (4.0 * unit(rng) - 2.0) * L.velocity[i];
+          for (int i = 0; i < L.dof(); ++i) target_qd[i] = (4.0 * unit(rng) - 2.0) * L.velocity()[i];
         }
         const double dt = unit(rng) < 0.01 ? (unit(rng) < 0.5 ? nan : 1.0) : kDt * (0.5 + unit(rng));
         OnlineInput in = input_from(q, qd, target, target_qd, dt);
@@ -229,7 +227,7 @@ TEST(OnlineStep, JerkLimitedRandomInputsNeverLeaveALimit) {
         const double used_dt = std::isfinite(dt) && dt > 0.0 ? std::min(dt, 4.0 * kDt) : kDt;
         expect_within_limits(L, qd, out, used_dt);
         for (int i = 0; i < L.dof(); ++i) {
-          ASSERT_LE(std::abs(out.qdd[i] - qdd[i]), L.jerk[i] * used_dt * (1.0 + 1e-9))
+          ASSERT_LE(std::abs(out.qdd[i] - qdd[i]), L.jerk()[i] * used_dt * (1.0 + 1e-9))
               << "ratio " << ratio << " run " << run << " step " << k << " joint " << i;
         }
         q = out.q;
@@ -248,18 +246,18 @@ TEST(OnlineStep, JerkLimitedBrakesBeforeThePositionLimit) {
   const MotionLimits L = jerk_limits(5.0);
   OnlineStep step(L, kDt);
   const int n = L.dof();
-  JointVector q = 0.5 * (L.lower + L.upper), qd = JointVector::Zero(n), qdd = JointVector::Zero(n);
-  const JointVector target_qd = 0.95 * L.velocity;
+  JointVector q = 0.5 * (L.lower() + L.upper()), qd = JointVector::Zero(n), qdd = JointVector::Zero(n);
+  const JointVector target_qd = 0.95 * L.velocity();
   double closest = 1e300;
   for (int k = 0; k < 3000; ++k) {
-    OnlineInput in = input_from(q, qd, L.upper, target_qd);
+    OnlineInput in = input_from(q, qd, L.upper(), target_qd);
     in.qdd = qdd;
     OnlineOutput out;
     step.update(in, &out);
     expect_within_limits(L, qd, out, kDt);
     for (int i = 0; i < n; ++i) {
-      ASSERT_LE(std::abs(out.qdd[i] - qdd[i]), L.jerk[i] * kDt * (1.0 + 1e-9));
-      closest = std::min(closest, L.upper[i] - out.q[i]);
+      ASSERT_LE(std::abs(out.qdd[i] - qdd[i]), L.jerk()[i] * kDt * (1.0 + 1e-9));
+      closest = std::min(closest, L.upper()[i] - out.q[i]);
     }
     q = out.q;
     qd = out.qd;

@@ -93,7 +93,7 @@ TEST(SynchronizedProfile, RandomRequestsReachTheTargetWithinLimits) {
   for (int c = 0; c < 300; ++c) {
     MotionInput in{random_q(rng, 0.8), JointVector::Zero(L.dof()), random_q(rng, 0.8), {}};
     if (c % 2 == 1) {
-      for (int i = 0; i < L.dof(); ++i) in.v0[i] = 0.9 * unit(rng) * L.velocity[i];
+      for (int i = 0; i < L.dof(); ++i) in.v0[i] = 0.9 * unit(rng) * L.velocity()[i];
     }
     SynchronizedProfile p;
     std::string message;
@@ -105,7 +105,7 @@ TEST(SynchronizedProfile, RandomRequestsReachTheTargetWithinLimits) {
     EXPECT_TRUE(check.ok) << "case " << c << ": " << check.violation;
     for (int i = 0; i < L.dof(); ++i) {
       EXPECT_GE(p.duration() * (1 + 1e-12),
-                minimum_joint_time(in.q0[i], in.v0[i], in.qf[i], L.velocity[i], L.acceleration[i]));
+                minimum_joint_time(in.q0[i], in.v0[i], in.qf[i], L.velocity()[i], L.acceleration()[i]));
     }
   }
 }

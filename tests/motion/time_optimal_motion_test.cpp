@@ -33,10 +33,10 @@ void expect_within_limits_densely(const MotionLimits& L, const JointTrajectory& 
     const double t = trajectory.duration() * s / kSamples;
     trajectory.sample(t, q.data(), v.data(), a.data());
     for (int i = 0; i < n; ++i) {
-      ASSERT_GE(q[i], L.lower[i]) << "joint " << i << " t " << t;
-      ASSERT_LE(q[i], L.upper[i]) << "joint " << i << " t " << t;
-      ASSERT_LE(std::abs(v[i]), L.velocity[i]) << "joint " << i << " t " << t;
-      ASSERT_LE(std::abs(a[i]), L.acceleration[i]) << "joint " << i << " t " << t;
+      ASSERT_GE(q[i], L.lower()[i]) << "joint " << i << " t " << t;
+      ASSERT_LE(q[i], L.upper()[i]) << "joint " << i << " t " << t;
+      ASSERT_LE(std::abs(v[i]), L.velocity()[i]) << "joint " << i << " t " << t;
+      ASSERT_LE(std::abs(a[i]), L.acceleration()[i]) << "joint " << i << " t " << t;
     }
   }
 }
@@ -91,7 +91,7 @@ TEST(TimeOptimalMotion, FromAMovingStartNeverBeatsTheAnalyticBound) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int c = 0; c < 20; ++c) {
     MotionInput in{random_q(rng, 0.7), JointVector(L.dof()), random_q(rng, 0.7), {}};
-    for (int i = 0; i < L.dof(); ++i) in.v0[i] = 0.8 * unit(rng) * L.velocity[i];
+    for (int i = 0; i < L.dof(); ++i) in.v0[i] = 0.8 * unit(rng) * L.velocity()[i];
     MotionOutput out;
     ASSERT_EQ(motion.solve(in, &out), MotionResult::kOk) << "case " << c << ": " << out.message;
     EXPECT_GE(out.duration_s, out.analytic_s * (1.0 - 1e-7));
@@ -149,7 +149,7 @@ TEST(TimeOptimalMotion, CondensedAndFullStateFormulationsAgree) {
   for (int c = 0; c < 20; ++c) {
     MotionInput in{random_q(rng, 0.7), JointVector::Zero(L.dof()), random_q(rng, 0.7), {}};
     // Every other case from a moving start: the optimum is then not the analytic profile.
-    for (int i = 0; c % 2 == 1 && i < L.dof(); ++i) in.v0[i] = 0.6 * unit(rng) * L.velocity[i];
+    for (int i = 0; c % 2 == 1 && i < L.dof(); ++i) in.v0[i] = 0.6 * unit(rng) * L.velocity()[i];
     MotionOutput a, b;
     ASSERT_EQ(condensed.solve(in, &a), MotionResult::kOk) << "case " << c << ": " << a.message;
     ASSERT_EQ(reference.solve(in, &b), MotionResult::kOk) << "case " << c << ": " << b.message;
@@ -178,9 +178,8 @@ TEST(TimeOptimalMotion, CondensedAddsPositionRowsWhenAJointWouldLeaveItsRange) {
   EXPECT_GE(out.duration_s, out.analytic_s * (1.0 - 1e-7));
 }
 
-MotionLimits with_jerk(MotionLimits L, double jerk_over_acceleration) {
-  L.jerk = jerk_over_acceleration * L.acceleration;
-  return L;
+MotionLimits with_jerk(const MotionLimits& L, double jerk_over_acceleration) {
+  return L.WithJerk(jerk_over_acceleration * L.acceleration());
 }
 
 TEST(TimeOptimalMotion, JerkLimitsHoldEverywhereWithContinuousAcceleration) {
@@ -208,20 +207,19 @@ TEST(TimeOptimalMotion, JerkLimitsHoldEverywhereWithContinuousAcceleration) {
       out.trajectory.sample(std::min(k * dt, out.duration_s * (1.0 - 1e-12)), nullptr, nullptr,
                             a.data());
       for (int i = 0; i < n; ++i) {
-        ASSERT_LE(std::abs(a[i] - a_prev[i]), L.jerk[i] * dt * (1.0 + 1e-6) + 1e-9)
+        ASSERT_LE(std::abs(a[i] - a_prev[i]), L.jerk()[i] * dt * (1.0 + 1e-6) + 1e-9)
             << "case " << c << " joint " << i << " t " << k * dt;
       }
       a_prev = a;
     }
-    EXPECT_LT(a.cwiseAbs().maxCoeff(), L.jerk.maxCoeff() * dt * 2.0);  // back to zero at T
+    EXPECT_LT(a.cwiseAbs().maxCoeff(), L.jerk().maxCoeff() * dt * 2.0);  // back to zero at T
   }
 }
 
 TEST(TimeOptimalMotion, JerkLimitedLongMoveMatchesTheClosedForm) {
   // One joint, vmax 1, amax 2, jmax 8 (a²/j = 0.5 <= vmax: the acceleration reaches amax), from
   // rest to rest over 5 rad: jerk up, hold, down, cruise, and mirrored, T = Δ/v + v/a + a/j.
-  MotionLimits L = uniform_limits(1, 1.0, 2.0);
-  L.jerk = JointVector::Constant(1, 8.0);
+  const MotionLimits L = uniform_limits(1, 1.0, 2.0).WithJerk(JointVector::Constant(1, 8.0));
   const double T_exact = 5.0 / 1.0 + 1.0 / 2.0 + 2.0 / 8.0;
   for (const int segments : {16, 48}) {
     TimeOptimalOptions options;
@@ -239,15 +237,10 @@ TEST(TimeOptimalMotion, JerkLimitedLongMoveMatchesTheClosedForm) {
   }
 }
 
-TEST(TimeOptimalMotion, RejectsBadJerkLimits) {
+TEST(TimeOptimalMotion, RejectsJerkLimitsWithTheFullStateFormulation) {
   std::mt19937_64 rng(26);
-  MotionLimits L = with_jerk(motion_limits(), 4.0);
-  L.jerk[2] = -1.0;
-  TimeOptimalMotion motion(L);
   MotionOutput out;
   const MotionInput in{random_q(rng), {}, random_q(rng), {}};
-  EXPECT_EQ(motion.solve(in, &out), MotionResult::kInvalidInput);
-  EXPECT_THAT(out.message, ::testing::HasSubstr("limits.jerk[2] (" + L.names[2] + ") = -1"));
   TimeOptimalOptions full_state;
   full_state.formulation = Formulation::kFullState;
   TimeOptimalMotion reference(with_jerk(motion_limits(), 4.0), full_state);

@@ -803,7 +803,7 @@ double DockingController::time_to_reach() const {
   double t = 0.0;
   for (int i = 0; i < chain_.dof(); ++i) {
     t = std::max(t, solver::minimum_joint_time(cmd_q_[i], cmd_qd_[i], target_q_[i],
-                                               limits_.velocity[i], limits_.acceleration[i]));
+                                               limits_.velocity()[i], limits_.acceleration()[i]));
   }
   return t;
 }

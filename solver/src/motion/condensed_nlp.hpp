@@ -96,7 +96,7 @@ class CondensedNlp : public Ipopt::TNLP {
     for (int slot = 0; slot < n_; ++slot) {
       if (!(shape_[static_cast<std::size_t>(slot)] & kVelocityRows)) continue;
       const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
-      const double vmax = L.velocity[i] * shrink;
+      const double vmax = L.velocity()[i] * shrink;
       for (int k = 1; k < N_; ++k) {
         add(slot, 1, p->v0[i], 0.0, 0.0, 0.0, -vmax, vmax, k, [&](int j) { return sigma[j]; });
       }
@@ -104,9 +104,9 @@ class CondensedNlp : public Ipopt::TNLP {
     for (int slot = 0; slot < n_; ++slot) {
       if (!(shape_[static_cast<std::size_t>(slot)] & kPositionRows)) continue;
       const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
-      const double span = L.upper[i] - L.lower[i];
+      const double span = L.upper()[i] - L.lower()[i];
       const double inset = std::isfinite(span) ? 0.5 * p->limit_margin * span : 0.0;
-      const double lo = finite_or_inf(L.lower[i] + inset), hi = finite_or_inf(L.upper[i] - inset);
+      const double lo = finite_or_inf(L.lower()[i] + inset), hi = finite_or_inf(L.upper()[i] - inset);
       for (int k = 0; k < N_; ++k) {
         const double tk = tau_[static_cast<std::size_t>(k)];
         // The Bézier middle point of segment k, q_k + h_k q̇_k / 2 ...
@@ -162,7 +162,7 @@ class CondensedNlp : public Ipopt::TNLP {
       // End velocity and position, divided by T and T² as in the constant-acceleration rows.
       add(slot, 0, 0.0, 0.0, p.v0[i] - p.vf[i], 0.0, 0.0, 0.0, K_, from(V_));
       add(slot, 0, 0.0, 0.0, p.v0[i], p.q0[i] - p.qf[i], 0.0, 0.0, K_, from(Q_));
-      const double jmax = L.jerk[i] * shrink;
+      const double jmax = L.jerk()[i] * shrink;
       for (int k = 0; k < N_; ++k) {
         const double inv = 1.0 / sigma[k];
         add(slot, -1, 0.0, 0.0, 0.0, 0.0, -jmax, jmax, 2,
@@ -172,7 +172,7 @@ class CondensedNlp : public Ipopt::TNLP {
     for (int slot = 0; slot < n_; ++slot) {
       if (!(shape_[static_cast<std::size_t>(slot)] & kVelocityRows)) continue;
       const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
-      const double vmax = L.velocity[i] * shrink;
+      const double vmax = L.velocity()[i] * shrink;
       for (int k = 0; k < N_; ++k) {
         at_knot(k);
         if (k > 0) add(slot, 1, p.v0[i], 0.0, 0.0, 0.0, -vmax, vmax, k + 1, from(V_));
@@ -183,9 +183,9 @@ class CondensedNlp : public Ipopt::TNLP {
     for (int slot = 0; slot < n_; ++slot) {
       if (!(shape_[static_cast<std::size_t>(slot)] & kPositionRows)) continue;
       const int i = joint_of_slot_[static_cast<std::size_t>(slot)];
-      const double span = L.upper[i] - L.lower[i];
+      const double span = L.upper()[i] - L.lower()[i];
       const double inset = std::isfinite(span) ? 0.5 * p.limit_margin * span : 0.0;
-      const double lo = finite_or_inf(L.lower[i] + inset), hi = finite_or_inf(L.upper[i] - inset);
+      const double lo = finite_or_inf(L.lower()[i] + inset), hi = finite_or_inf(L.upper()[i] - inset);
       for (int k = 0; k < N_; ++k) {
         at_knot(k);
         const double sk = sigma[k];
@@ -232,8 +232,8 @@ class CondensedNlp : public Ipopt::TNLP {
       for (int i = 0; i < n_; ++i) {
         // With jerk limits the acceleration starts and ends at zero, as the state at rest does.
         const bool end = jerk_ && (k == 0 || k == N_);
-        x_l[ia_joint(k, i)] = end ? 0.0 : -L.acceleration[i] * shrink;
-        x_u[ia_joint(k, i)] = end ? 0.0 : L.acceleration[i] * shrink;
+        x_l[ia_joint(k, i)] = end ? 0.0 : -L.acceleration()[i] * shrink;
+        x_u[ia_joint(k, i)] = end ? 0.0 : L.acceleration()[i] * shrink;
       }
     }
     for (std::size_t r = 0; r < rows_.size(); ++r) g_l[r] = rows_[r].lo, g_u[r] = rows_[r].hi;
@@ -402,7 +402,7 @@ inline std::vector<char> initial_rows(const TranscriptionProblem& p) {
   for (int i = 0; i < L.dof(); ++i) {
     const double mean_speed = std::abs(p.qf[i] - p.q0[i]) / p.T_start;
     const double speed = std::max({mean_speed, std::abs(p.v0[i]), std::abs(p.vf[i])});
-    if (speed >= kVelocityRowsMeanSpeed * L.velocity[i]) {
+    if (speed >= kVelocityRowsMeanSpeed * L.velocity()[i]) {
       rows[static_cast<std::size_t>(i)] |= kVelocityRows;
     }
   }
@@ -425,7 +425,7 @@ inline bool add_rows_for_violations(const MotionLimits& L, const JointTrajectory
         t.extremes(i, k, &lo, &hi, &v_abs);
         v_max = std::max(v_max, v_abs);
       }
-      if (v_max > L.velocity[i]) {
+      if (v_max > L.velocity()[i]) {
         mask |= kVelocityRows;
         added = true;
       }
@@ -434,7 +434,7 @@ inline bool add_rows_for_violations(const MotionLimits& L, const JointTrajectory
     for (int k = 0; k < t.segments(); ++k) {
       double lo = 0.0, hi = 0.0, v_abs = 0.0;
       t.extremes(i, k, &lo, &hi, &v_abs);
-      if (lo < L.lower[i] || hi > L.upper[i]) {
+      if (lo < L.lower()[i] || hi > L.upper()[i]) {
         mask |= kPositionRows;
         added = true;
         break;

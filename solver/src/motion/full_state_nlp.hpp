@@ -89,18 +89,18 @@ class FullStateNlp : public Ipopt::TNLP {
       g_l[time_row0() + k] = g_u[time_row0() + k] = 0.0;
     }
     for (int i = 0; i < n_; ++i) {
-      const double span = L.upper[i] - L.lower[i];
+      const double span = L.upper()[i] - L.lower()[i];
       const double inset = std::isfinite(span) ? 0.5 * problem_->limit_margin * span : 0.0;
-      const double lo = finite_or_inf(L.lower[i] + inset), hi = finite_or_inf(L.upper[i] - inset);
+      const double lo = finite_or_inf(L.lower()[i] + inset), hi = finite_or_inf(L.upper()[i] - inset);
       for (int k = 0; k <= N_; ++k) {
         x_l[iq(k, i)] = lo;
         x_u[iq(k, i)] = hi;
-        x_l[iv(k, i)] = -L.velocity[i] * shrink;
-        x_u[iv(k, i)] = L.velocity[i] * shrink;
+        x_l[iv(k, i)] = -L.velocity()[i] * shrink;
+        x_u[iv(k, i)] = L.velocity()[i] * shrink;
       }
       for (int k = 0; k < N_; ++k) {
-        x_l[ia(k, i)] = -L.acceleration[i] * shrink;
-        x_u[ia(k, i)] = L.acceleration[i] * shrink;
+        x_l[ia(k, i)] = -L.acceleration()[i] * shrink;
+        x_u[ia(k, i)] = L.acceleration()[i] * shrink;
         const Index r = 3 * n_ * k;
         g_l[r + i] = g_u[r + i] = 0.0;
         g_l[r + n_ + i] = g_u[r + n_ + i] = 0.0;

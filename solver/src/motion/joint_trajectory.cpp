@@ -58,21 +58,21 @@ void note(LimitCheck* check, const MotionLimits& limits, int i, double t, const 
   check->ok = false;
   if (!check->violation.empty()) return;
   char buffer[200];
-  std::snprintf(buffer, sizeof buffer, "joint %s at t = %.6f s: %s %.9g", limits.names[i].c_str(),
+  std::snprintf(buffer, sizeof buffer, "joint %s at t = %.6f s: %s %.9g", limits.names()[i].c_str(),
                 t, what, value);
   check->violation = buffer;
 }
 
 void check_value(LimitCheck* check, const MotionLimits& limits, int i, double t, double q,
                  double v, double a) {
-  const double v_ratio = std::abs(v) / limits.velocity[i];
-  const double a_ratio = std::abs(a) / limits.acceleration[i];
-  const double margin = std::min(q - limits.lower[i], limits.upper[i] - q);
+  const double v_ratio = std::abs(v) / limits.velocity()[i];
+  const double a_ratio = std::abs(a) / limits.acceleration()[i];
+  const double margin = std::min(q - limits.lower()[i], limits.upper()[i] - q);
   check->velocity_ratio = std::max(check->velocity_ratio, v_ratio);
   check->acceleration_ratio = std::max(check->acceleration_ratio, a_ratio);
   check->position_margin = std::min(check->position_margin, margin);
-  const double span = std::isfinite(limits.upper[i] - limits.lower[i])
-                          ? limits.upper[i] - limits.lower[i]
+  const double span = std::isfinite(limits.upper()[i] - limits.lower()[i])
+                          ? limits.upper()[i] - limits.lower()[i]
                           : 1.0;
   if (v_ratio > 1.0 + kRelativeTolerance) note(check, limits, i, t, "velocity", v);
   if (a_ratio > 1.0 + kRelativeTolerance) note(check, limits, i, t, "acceleration", a);
@@ -191,8 +191,8 @@ LimitCheck check_limits(const MotionLimits& limits, const JointTrajectory& traje
       const double acc_abs = std::max(std::abs(acc), std::abs(acc_end));
       check_value(&check, limits, i, knots[k], e.q_min, e.v_abs, acc_abs);
       check_value(&check, limits, i, knots[k], e.q_max, e.v_abs, acc_abs);
-      if (limits.jerk.size() == static_cast<Eigen::Index>(n)) {
-        const double ratio = std::abs(jerk) / limits.jerk[i];
+      if (limits.jerk().size() == static_cast<Eigen::Index>(n)) {
+        const double ratio = std::abs(jerk) / limits.jerk()[i];
         check.jerk_ratio = std::max(check.jerk_ratio, ratio);
         if (ratio > 1.0 + kRelativeTolerance) note(&check, limits, i, knots[k], "jerk", jerk);
       }

@@ -130,7 +130,7 @@ bool TranscriptionSolver::condensable(const TranscriptionProblem& p) {
 TranscriptionSolution TranscriptionSolver::solve(const TranscriptionProblem& problem) {
   TranscriptionSolution solution;
   if (problem.jerk_limited &&
-      (!condensable(problem) || problem.limits->jerk.size() != problem.limits->dof())) {
+      (!condensable(problem) || problem.limits->jerk().size() != problem.limits->dof())) {
     throw std::invalid_argument(
         "jerk-limited transcription needs the condensed formulation and one jerk limit per joint");
   }

@@ -75,7 +75,7 @@ struct TranscriptionProblem {
   double smoothing_weight = 0.0;  ///< w in the objective T + w ∫ |q̈|² dt
   /// Use the condensed formulation when the problem allows it (see above) [true].
   bool condense = true;
-  /// Piecewise-linear accelerations (zero at both ends) under limits->jerk [false]; condensed
+  /// Piecewise-linear accelerations (zero at both ends) under limits->jerk() [false]; condensed
   /// formulation only (solve() throws std::invalid_argument otherwise).
   bool jerk_limited = false;
   /// Warm start: duration and the state at each knot (dof x N+1).

@@ -105,25 +105,25 @@ OnlineStep::OnlineStep(const MotionLimits& limits, double nominal_dt_s,
   max_dt_ = nominal_dt_s * options.max_dt_factor;
   // The one place MotionLimits' fields are read.
   for (int i = 0; i < dof_; ++i) {
-    lower_[i] = limits.lower[i];
-    upper_[i] = limits.upper[i];
-    vmax_[i] = limits.velocity[i];
-    amax_[i] = limits.acceleration[i];
+    lower_[i] = limits.lower()[i];
+    upper_[i] = limits.upper()[i];
+    vmax_[i] = limits.velocity()[i];
+    amax_[i] = limits.acceleration()[i];
     // Braking in steps of dt travels at most a·dt²/8 farther than braking continuously (the last,
     // partial step brakes softer); with every dt <= max_dt this margin keeps the invariant.
     margin_[i] = amax_[i] * max_dt_ * max_dt_ / 8.0;
   }
-  if (limits.jerk.size() != 0) {
-    if (limits.jerk.size() != dof_) {
-      throw std::invalid_argument("OnlineStep: " + std::to_string(limits.jerk.size()) +
+  if (limits.jerk().size() != 0) {
+    if (limits.jerk().size() != dof_) {
+      throw std::invalid_argument("OnlineStep: " + std::to_string(limits.jerk().size()) +
                                   " jerk limits for " + std::to_string(dof_) + " joints");
     }
     for (int i = 0; i < dof_; ++i) {
-      if (!std::isfinite(limits.jerk[i]) || limits.jerk[i] <= 0.0) {
+      if (!std::isfinite(limits.jerk()[i]) || limits.jerk()[i] <= 0.0) {
         throw std::invalid_argument("OnlineStep: jerk[" + std::to_string(i) + "] = " +
-                                    std::to_string(limits.jerk[i]) + ": must be finite and > 0");
+                                    std::to_string(limits.jerk()[i]) + ": must be finite and > 0");
       }
-      jmax_[i] = limits.jerk[i];
+      jmax_[i] = limits.jerk()[i];
       // The braking ramps switch at cycle boundaries, not at their exact times: each switch can
       // cost up to a cycle of the largest acceleration and of the largest jerk.
       jerk_margin_[i] = margin_[i] + amax_[i] * max_dt_ * max_dt_ + jmax_[i] * max_dt_ * max_dt_ * max_dt_;

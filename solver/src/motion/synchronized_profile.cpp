@@ -128,7 +128,7 @@ MotionResult synchronized_profile(const MotionLimits& limits, const MotionInput&
   profile->limiting_joint_ = 0;
   for (int i = 0; i < n; ++i) {
     const double t = minimum_joint_time(input.q0[i], moving ? input.v0[i] : 0.0, input.qf[i],
-                                        limits.velocity[i], limits.acceleration[i]);
+                                        limits.velocity()[i], limits.acceleration()[i]);
     if (t > profile->duration_) {
       profile->duration_ = t;
       profile->limiting_joint_ = i;
@@ -138,11 +138,11 @@ MotionResult synchronized_profile(const MotionLimits& limits, const MotionInput&
   for (int i = 0; i < n; ++i) {
     JointProfile& joint = profile->joints_[static_cast<std::size_t>(i)];
     if (!stretched_joint_profile(input.q0[i], moving ? input.v0[i] : 0.0, input.qf[i],
-                                 limits.velocity[i], limits.acceleration[i], duration, &joint)) {
+                                 limits.velocity()[i], limits.acceleration()[i], duration, &joint)) {
       // Cannot happen for validated input (every T >= the minimum time is reachable); say so
       // rather than return a profile that misses its target.
       if (message != nullptr) {
-        *message = "joint " + limits.names[static_cast<std::size_t>(i)] +
+        *message = "joint " + limits.names()[static_cast<std::size_t>(i)] +
                    ": no profile of the synchronized duration";
       }
       return MotionResult::kInvalidInput;

@@ -46,7 +46,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   if (validate(limits_, input, &message) != MotionResult::kOk) {
     return fail(output, MotionResult::kInvalidInput, message);
   }
-  const bool jerk_limited = limits_.jerk.size() != 0;
+  const bool jerk_limited = limits_.jerk().size() != 0;
   if (jerk_limited && options_.formulation != Formulation::kCondensed) {
     return fail(output, MotionResult::kInvalidInput,
                 "limits.jerk: jerk limits need formulation kCondensed");
@@ -88,7 +88,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
     // The jerk-free profile, slowed down by the time its steepest acceleration ramp takes (a/j):
     // the same path with accelerations scaled by 1/s², nearer to what the jerk limits allow.
     double ramp = 0.0;
-    for (int i = 0; i < n; ++i) ramp = std::max(ramp, limits_.acceleration[i] / limits_.jerk[i]);
+    for (int i = 0; i < n; ++i) ramp = std::max(ramp, limits_.acceleration()[i] / limits_.jerk()[i]);
     const double s = (problem.T_start + ramp) / problem.T_start;
     problem.T_start *= s;
     problem.v_start /= s;

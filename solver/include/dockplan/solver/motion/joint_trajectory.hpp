@@ -63,14 +63,14 @@ struct LimitCheck {
   bool ok = true;
   double velocity_ratio = 0.0;
   double acceleration_ratio = 0.0;
-  double jerk_ratio = 0.0;  ///< only when limits.jerk is set
+  double jerk_ratio = 0.0;  ///< only when limits.jerk() is set
   double position_margin = 0.0;
   std::string violation;  ///< the first violation found, naming the joint, the time and the value
 };
 
 /// Checks a trajectory at samples_per_segment evenly spaced times inside every segment and, exactly,
 /// at each segment's extremes (knots, where the velocity crosses zero, where the acceleration
-/// does), with a relative tolerance of 1e-9 on each limit; jerks too when limits.jerk is set.
+/// does), with a relative tolerance of 1e-9 on each limit; jerks too when limits.jerk() is set.
 LimitCheck check_limits(const MotionLimits& limits, const JointTrajectory& trajectory,
                         int samples_per_segment = 20);
 
