@@ -14,6 +14,8 @@ find_package(orocos_kdl REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(Threads REQUIRED)
+# Checked formatting (format strings checked at compile time) for messages and file text.
+find_package(fmt 9 REQUIRED)
 
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge)
 

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages dockplan builds and tests with. Idempotent: when every package is
 # already installed it touches nothing (no apt-get at all). Run as root (or with sudo available).
 # cyclonedds-dev and cyclonedds-tools (idlc) are for the tests only: the interoperability test
-# builds a client against Eclipse Cyclone DDS (tests/interop).
+# builds a client against Eclipse Cyclone DDS (tests/interop). clang builds the libFuzzer targets
+# (scripts/fuzz.sh).
 set -euo pipefail
 
 PACKAGES=(
@@ -11,7 +12,8 @@ PACKAGES=(
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev liborocos-kdl-dev
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   cyclonedds-dev cyclonedds-tools
-  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev libfmt-dev
+  clang
   libgtest-dev libgmock-dev googletest libbenchmark-dev librapidcheck-dev
   iproute2 util-linux
 )

@@ -4,6 +4,7 @@ dockplan_module(solver
   DEPENDS
     Eigen3::Eigen
   PRIVATE_DEPENDS
+    fmt::fmt
     PkgConfig::URDFDOM
     Ceres::ceres
     dockplan::ipopt

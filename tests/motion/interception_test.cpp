@@ -25,8 +25,8 @@ InterceptionInput drifting_case(std::mt19937_64& rng, double* t_dock) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const JointVector q_dock = random_q(rng, 0.8);
   const TipPose<double> tcp = motion_chain().tip_pose(q_dock.data());
-  const Eigen::Vector3d hpr = heading_pitch_roll_of_grasp_frame(tcp.R_RT);
-  const ApproachDirection direction(hpr[0], hpr[1]);
+  const GraspAttitude attitude = attitude_of_grasp(tcp.R_RT);
+  const ApproachDirection& direction = attitude.direction;
   const Eigen::Vector3d v = (0.05 + 0.25 * unit(rng)) * direction.d() +
                             (0.2 * unit(rng) - 0.1) * direction.h() +
                             (0.2 * unit(rng) - 0.1) * direction.w();
@@ -35,17 +35,9 @@ InterceptionInput drifting_case(std::mt19937_64& rng, double* t_dock) {
   SynchronizedProfile p;
   synchronized_profile(motion_limits(), {in.q0, {}, q_dock, {}}, &p);
   *t_dock = p.duration() + 0.5 + unit(rng);
-  in.vehicle = {tcp.p_RT - v * *t_dock, v, direction.R_DG(hpr[2])};
+  in.vehicle = {tcp.p_RT - v * *t_dock, v, direction.R_DG(attitude.roll_rad)};
   in.horizon_s = *t_dock + 5.0;
   return in;
-}
-
-TEST(HeadingPitchRoll, InvertsTheApproachGeometry) {
-  const ApproachDirection direction(2.5, -0.4);
-  const Eigen::Vector3d hpr = heading_pitch_roll_of_grasp_frame(direction.R_DG(0.3));
-  EXPECT_NEAR(hpr[0], 2.5, 1e-12);
-  EXPECT_NEAR(hpr[1], -0.4, 1e-12);
-  EXPECT_NEAR(hpr[2], 0.3, 1e-12);
 }
 
 TEST(Interception, CatchesDriftingVehiclesOnTheGraspFrame) {

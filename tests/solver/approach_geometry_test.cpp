@@ -1,7 +1,9 @@
 // Travel direction, projection-plane basis and grasp frame, against docs/design.md's conventions.
 
 #include <cmath>
+#include <random>
 #include <limits>
+#include <numbers>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -70,6 +72,41 @@ TEST(ApproachPath, TheStretchedArmGraspsTheCentralPathRaisedByTenCentimetres) {
   // TCP at (1.15, 0, 0.10) = reference (0.15, 0, 0) + 0.10 w + s d with s = -1.
   EXPECT_LT((path.point(-1.0) - X.translation()).norm(), 1e-15);
   EXPECT_LT((direction.R_DG() - X.linear()).norm(), 1e-15);
+}
+
+TEST(GraspAttitude, InvertsTheGraspFrameOverRandomDirectionsAndRolls) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> heading(-std::numbers::pi + 1e-3, std::numbers::pi);
+  std::uniform_real_distribution<double> pitch(-1.5, 1.5);
+  std::uniform_real_distribution<double> roll(-std::numbers::pi + 1e-3, std::numbers::pi);
+  for (int k = 0; k < 500; ++k) {
+    const ApproachDirection direction(heading(rng), pitch(rng));
+    const double phi = roll(rng);
+    const GraspAttitude attitude = attitude_of_grasp(direction.R_DG(phi));
+    EXPECT_NEAR(attitude.direction.heading(), direction.heading(), 1e-9) << k;
+    EXPECT_NEAR(attitude.direction.pitch(), direction.pitch(), 1e-9) << k;
+    EXPECT_NEAR(attitude.roll_rad, phi, 1e-9) << k;
+    // path_of_grasp is the same inversion plus the offsets.
+    const Eigen::Vector3d p_DR(0.15, -0.2, 0.05);
+    const ApproachPath path(direction, 0.3, -0.1, p_DR);
+    const GraspedPath g = path_of_grasp(direction.R_DG(phi), path.point(0.7), p_DR);
+    EXPECT_NEAR(g.roll_rad, phi, 1e-9) << k;
+    EXPECT_NEAR(g.u_m, 0.3, 1e-12) << k;
+    EXPECT_NEAR(g.v_m, -0.1, 1e-12) << k;
+    EXPECT_NEAR(g.s_m, 0.7, 1e-12) << k;
+  }
+}
+
+TEST(GraspAttitude, AVerticalTravelDirectionIsRefusedNamingPitch) {
+  // A grasp frame whose gripper x points straight up: the vehicle would travel straight down.
+  const Eigen::Matrix3d R_DG =
+      Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  try {
+    attitude_of_grasp(R_DG);
+    FAIL() << "a vertical travel direction was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("pitch"));
+  }
 }
 
 }  // namespace

@@ -123,6 +123,19 @@ TEST_F(UrdfErrors, MissingAccelerationLimits) {
   EXPECT_THAT(error_of(urdf), HasSubstr("malformed YAML"));
 }
 
+// yaml-cpp throws its own exceptions when a document is subscripted in the wrong shape; the
+// limits file answers with a ModelError naming itself instead (found by the fuzz target).
+TEST_F(UrdfErrors, LimitsFilesOfTheWrongShapeAreModelErrors) {
+  arm();
+  const std::filesystem::path urdf = dir_ / "arm.urdf";
+  write("arm.joint_limits.yaml", "just a scalar\n");
+  EXPECT_THAT(error_of(urdf), AllOf(HasSubstr("arm.joint_limits.yaml"), HasSubstr("no 'joint_limits:' map")));
+  write("arm.joint_limits.yaml", "- a\n- list\n");
+  EXPECT_THAT(error_of(urdf), HasSubstr("no 'joint_limits:' map"));
+  write("arm.joint_limits.yaml", "joint_limits:\n  ? [j1, j2]\n  : {has_acceleration_limits: true, max_acceleration: 2}\n");
+  EXPECT_THAT(error_of(urdf), HasSubstr("joint_limits: a key at line 2 is not a joint name"));
+}
+
 TEST_F(UrdfErrors, ZeroAxis) {
   EXPECT_THAT(error_of(arm(R"(<axis xyz="0 0 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/>)")),
               AllOf(HasSubstr("arm.urdf"), HasSubstr("joint 'j2'"), HasSubstr("is zero")));

@@ -8,6 +8,7 @@
 #include "ik/docking_pose_fast.hpp"
 #include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
+#include "dockplan/solver/kinematics/joint_distance.hpp"
 #include "dockplan/solver/kinematics/reach.hpp"
 
 namespace dockplan::solver {
@@ -123,7 +124,7 @@ void DockingPoseSolver::wrap_into_limits(JointVector* q) const {
     double& v = (*q)[i];
     if (j.is_prismatic()) continue;
     if (j.type == JointType::kContinuous) {
-      v = std::remainder(v, kTwoPi);
+      v = wrapped_angle(v);
       continue;
     }
     if (v > j.limits.upper) v -= kTwoPi * std::ceil((v - j.limits.upper) / kTwoPi);
@@ -133,12 +134,7 @@ void DockingPoseSolver::wrap_into_limits(JointVector* q) const {
 }
 
 bool DockingPoseSolver::same_pose(const JointVector& a, const JointVector& b) const {
-  for (int i = 0; i < chain_.dof(); ++i) {
-    double delta = std::abs(a[i] - b[i]);
-    if (chain_.joint(i).type == JointType::kContinuous) delta = std::abs(std::remainder(delta, kTwoPi));
-    if (delta >= options_.duplicate_tolerance_rad) return false;
-  }
-  return true;
+  return joint_distance(chain_, a, b) < options_.duplicate_tolerance_rad;
 }
 
 bool DockingPoseSolver::verify(const ApproachPath& path, const JointVector& q,

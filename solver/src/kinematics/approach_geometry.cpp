@@ -80,19 +80,26 @@ ApproachPath::ApproachPath(const ApproachDirection& direction, double u_m, doubl
   p_DP_ = p_DR + u_m * direction.h() + v_m * direction.w();
 }
 
-GraspedPath path_of_grasp(const Eigen::Matrix3d& R_DG, const Eigen::Vector3d& p_DG,
-                          const Eigen::Vector3d& p_DR) {
+GraspAttitude attitude_of_grasp(const Eigen::Matrix3d& R_DG) {
   const Eigen::Matrix3d R_DB =
       R_DG * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d d = R_DB.col(0);
   const ApproachDirection direction(std::atan2(d.y(), d.x()),
                                     std::asin(std::clamp(d.z(), -1.0, 1.0)));
+  // R_DB = [d h w] Rx(φ): the body frame's y and z in the basis (h, w) give φ.
   Eigen::Matrix3d B;
   B << direction.d(), direction.h(), direction.w();
   const Eigen::Matrix3d roll = B.transpose() * R_DB;
+  return {direction, std::atan2(roll(2, 1), roll(1, 1))};
+}
+
+GraspedPath path_of_grasp(const Eigen::Matrix3d& R_DG, const Eigen::Vector3d& p_DG,
+                          const Eigen::Vector3d& p_DR) {
+  const GraspAttitude attitude = attitude_of_grasp(R_DG);
+  const ApproachDirection& direction = attitude.direction;
   const Eigen::Vector3d delta = p_DG - p_DR;
-  return {direction, std::atan2(roll(2, 1), roll(1, 1)), direction.h().dot(delta),
-          direction.w().dot(delta), direction.d().dot(delta)};
+  return {direction, attitude.roll_rad, direction.h().dot(delta), direction.w().dot(delta),
+          direction.d().dot(delta)};
 }
 
 }  // namespace dockplan::solver

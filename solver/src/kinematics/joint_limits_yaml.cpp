@@ -56,11 +56,15 @@ std::map<std::string, YamlJointLimits> read_joint_limits_yaml(const std::filesys
   } catch (const YAML::Exception& e) {
     fail(path, "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  const YAML::Node limits = root["joint_limits"];
+  // Subscripting a scalar or a list throws yaml-cpp's own error: look only into a mapping.
+  const YAML::Node limits = root.IsMap() ? root["joint_limits"] : YAML::Node();
   if (!limits || !limits.IsMap()) fail(path, "no 'joint_limits:' map");
   std::map<std::string, YamlJointLimits> result;
   for (const auto& item : limits) {
-    const std::string joint = item.first.as<std::string>();
+    if (!item.first.IsScalar()) {
+      fail(path, "joint_limits: a key at line " + std::to_string(item.first.Mark().line + 1) + " is not a joint name");
+    }
+    const std::string joint = item.first.Scalar();
     if (!item.second.IsMap()) fail(path, "joint_limits." + joint + " must be a map");
     result[joint] = {read_limit(path, joint, item.second, "velocity"),
                      read_limit(path, joint, item.second, "acceleration")};

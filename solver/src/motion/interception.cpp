@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "dockplan/solver/ik/docking_pose.hpp"
 #include "dockplan/solver/motion/synchronized_profile.hpp"
@@ -142,9 +143,9 @@ MotionResult validate_vehicle(const InterceptionInput& input, std::string* messa
     return bad("vehicle.R_DG: must be a rotation matrix");
   }
   if (v.v_mps.norm() < kMinSpeed) {
-    char text[160];
-    std::snprintf(text, sizeof text,
-                  "vehicle.v_mps: speed %g m/s is below %g m/s; a still vehicle needs the docking "
+    std::string text;
+    text = fmt::format(
+                  "vehicle.v_mps: speed {:g} m/s is below {:g} m/s; a still vehicle needs the docking "
                   "pose IK and a point-to-point motion", v.v_mps.norm(), kMinSpeed);
     return bad(text);
   }
@@ -185,20 +186,6 @@ std::vector<Candidate> find_candidates(const KinematicChain& chain, const Dockin
 }
 
 }  // namespace
-
-Eigen::Vector3d heading_pitch_roll_of_grasp_frame(const Eigen::Matrix3d& R_DG) {
-  // R_DG = Rz(ψ) Ry(-θ) Rx(φ) Rz(π): undo the half turn, then read ZYX angles.
-  const Eigen::Matrix3d R_DB =
-      R_DG * Eigen::AngleAxisd(-std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d d = R_DB.col(0);
-  const double heading = std::atan2(d.y(), d.x());
-  const double pitch = std::asin(std::clamp(d.z(), -1.0, 1.0));
-  const Eigen::Matrix3d R0 =
-      (Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) *
-       Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitY())).toRotationMatrix();
-  const Eigen::Matrix3d Rx = R0.transpose() * R_DB;
-  return {heading, pitch, std::atan2(Rx(2, 1), Rx(1, 1))};
-}
 
 InterceptionPlanner::InterceptionPlanner(const KinematicChain& chain,
                                          const InterceptionOptions& options)
@@ -298,20 +285,20 @@ MotionResult InterceptionPlanner::plan(const InterceptionInput& input, Intercept
     return MotionResult::kOk;
   }
   out->solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  char text[400];
+  std::string text;
   if (candidates.empty()) {
-    std::snprintf(text, sizeof text,
-                  "no interception within the horizon of %g s: the vehicle's path has no docking "
-                  "pose within the joint limits before t = %g s", input.horizon_s, input.horizon_s);
+    text = fmt::format(
+                  "no interception within the horizon of {:g} s: the vehicle's path has no docking "
+                  "pose within the joint limits before t = {:g} s", input.horizon_s, input.horizon_s);
   } else if (unsolved == 0) {
-    std::snprintf(text, sizeof text,
-                  "no interception within the horizon of %g s: %d docking pose(s) on the path, "
-                  "the arm reaches none in time (closest miss %.3f s)", input.horizon_s,
+    text = fmt::format(
+                  "no interception within the horizon of {:g} s: {} docking pose(s) on the path, "
+                  "the arm reaches none in time (closest miss {:.3f} s)", input.horizon_s,
                   out->candidates, fastest_shortfall);
   } else {
-    std::snprintf(text, sizeof text,
-                  "no interception within the horizon of %g s: Ipopt found no verified trajectory "
-                  "to %d of the %d docking pose(s) on the path that the arm could reach in time%s",
+    text = fmt::format(
+                  "no interception within the horizon of {:g} s: Ipopt found no verified trajectory "
+                  "to {} of the {} docking pose(s) on the path that the arm could reach in time{}",
                   input.horizon_s, unsolved, out->candidates,
                   match_velocity ? " with the TCP moving at the vehicle's velocity (which can "
                                    "need joint speeds beyond the limits, e.g. near a singular "

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 
@@ -57,8 +58,7 @@ void note(LimitCheck* check, const MotionLimits& limits, int i, double t, const 
           double value) {
   check->ok = false;
   if (!check->violation.empty()) return;
-  char buffer[200];
-  std::snprintf(buffer, sizeof buffer, "joint %s at t = %.6f s: %s %.9g", limits.names[i].c_str(),
+  std::string buffer = fmt::format("joint {} at t = {:.6f} s: {} {:.9g}", limits.names[i].c_str(),
                 t, what, value);
   check->violation = buffer;
 }

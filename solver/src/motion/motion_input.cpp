@@ -1,17 +1,12 @@
 #include "dockplan/solver/motion/motion_input.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
+
+#include <fmt/format.h>
 
 namespace dockplan::solver {
 namespace {
-
-std::string format(const char* pattern, auto... values) {
-  char buffer[320];
-  std::snprintf(buffer, sizeof buffer, pattern, values...);
-  return buffer;
-}
 
 MotionResult fail(std::string* message, std::string text) {
   if (message != nullptr) *message = std::move(text);
@@ -19,15 +14,14 @@ MotionResult fail(std::string* message, std::string text) {
 }
 
 std::string label(const MotionLimits& limits, std::string_view field, int i) {
-  return format("%.*s[%d] (%s)", static_cast<int>(field.size()), field.data(), i,
+  return fmt::format("{}[{}] ({})", field, i,
                 limits.names[static_cast<std::size_t>(i)].c_str());
 }
 
 MotionResult check_size(const MotionLimits& limits, const JointVector& values,
                         std::string_view field, std::string* message) {
   if (values.size() == limits.dof()) return MotionResult::kOk;
-  return fail(message, format("%.*s has %d values, the chain has %d joints",
-                              static_cast<int>(field.size()), field.data(),
+  return fail(message, fmt::format("{} has {} values, the chain has {} joints", field,
                               static_cast<int>(values.size()), limits.dof()));
 }
 
@@ -39,8 +33,8 @@ MotionResult check_braking(const MotionLimits& limits, const MotionInput& input,
     const double v = input.v0[i];
     const double stop = input.q0[i] + v * std::abs(v) / (2.0 * limits.acceleration[i]);
     if (stop >= limits.lower[i] && stop <= limits.upper[i]) continue;
-    return fail(message, format("%s = %g %s/s: braking at %g %s/s^2 from q0 = %g stops at %g %s, "
-                                "outside the position limits [%g, %g] %s",
+    return fail(message, fmt::format("{} = {:g} {}/s: braking at {:g} {}/s^2 from q0 = {:g} stops at {:g} {}, "
+                                "outside the position limits [{:g}, {:g}] {}",
                                 label(limits, "v0", i).c_str(), v, limits.unit(i),
                                 limits.acceleration[i], limits.unit(i), input.q0[i], stop,
                                 limits.unit(i), limits.lower[i], limits.upper[i], limits.unit(i)));
@@ -86,15 +80,15 @@ MotionResult validate_state(const MotionLimits& limits, const JointVector& value
   for (int i = 0; i < limits.dof(); ++i) {
     const double x = values[i];
     if (!std::isfinite(x)) {
-      return fail(message, format("%s = %g: must be finite", label(limits, field, i).c_str(), x));
+      return fail(message, fmt::format("{} = {:g}: must be finite", label(limits, field, i).c_str(), x));
     }
     if (kind == 'q' && (x < limits.lower[i] || x > limits.upper[i])) {
-      return fail(message, format("%s = %g %s is outside the position limits [%g, %g] %s",
+      return fail(message, fmt::format("{} = {:g} {} is outside the position limits [{:g}, {:g}] {}",
                                   label(limits, field, i).c_str(), x, limits.unit(i),
                                   limits.lower[i], limits.upper[i], limits.unit(i)));
     }
     if (kind == 'v' && std::abs(x) > limits.velocity[i]) {
-      return fail(message, format("%s = %g %s/s exceeds the velocity limit %g %s/s",
+      return fail(message, fmt::format("{} = {:g} {}/s exceeds the velocity limit {:g} {}/s",
                                   label(limits, field, i).c_str(), x, limits.unit(i),
                                   limits.velocity[i], limits.unit(i)));
     }
@@ -105,12 +99,12 @@ MotionResult validate_state(const MotionLimits& limits, const JointVector& value
 MotionResult validate(const MotionLimits& limits, const MotionInput& input, std::string* message) {
   if (limits.jerk.size() != 0) {
     if (limits.jerk.size() != limits.dof()) {
-      return fail(message, format("limits.jerk has %d values, the chain has %d joints",
+      return fail(message, fmt::format("limits.jerk has {} values, the chain has {} joints",
                                   static_cast<int>(limits.jerk.size()), limits.dof()));
     }
     for (int i = 0; i < limits.dof(); ++i) {
       if (std::isfinite(limits.jerk[i]) && limits.jerk[i] > 0.0) continue;
-      return fail(message, format("%s = %g %s/s^3: must be finite and > 0",
+      return fail(message, fmt::format("{} = {:g} {}/s^3: must be finite and > 0",
                                   label(limits, "limits.jerk", i).c_str(), limits.jerk[i],
                                   limits.unit(i)));
     }

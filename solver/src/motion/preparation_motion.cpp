@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
 
 #include <yaml-cpp/yaml.h>
+
+#include <fmt/format.h>
 
 #include "dockplan/solver/kinematics/model_error.hpp"
 #include "dockplan/solver/motion/synchronized_profile.hpp"
@@ -103,12 +104,6 @@ bool predefined_trajectory(const MotionLimits& limits, const std::vector<JointVe
   return true;
 }
 
-std::string format(const char* pattern, auto... values) {
-  char buffer[320];
-  std::snprintf(buffer, sizeof buffer, pattern, values...);
-  return buffer;
-}
-
 }  // namespace
 
 PreparationPlanner::PreparationPlanner(const KinematicChain& chain, const ClearanceModel& clearance,
@@ -193,7 +188,7 @@ MotionResult PreparationPlanner::plan(const JointVector& q_home, const JointVect
     ++out->attempts;
     internal::TranscriptionSolution solution = solver_->solve(problem);
     if (!solution.converged) {
-      why = format("Ipopt found no clear motion (status %d after %d iterations)",
+      why = fmt::format("Ipopt found no clear motion (status {} after {} iterations)",
                    solution.ipopt_status, solution.iterations);
       break;
     }
@@ -239,7 +234,7 @@ MotionResult PreparationPlanner::plan(const JointVector& q_home, const JointVect
     if (least[r] >= required[r] - 1e-6) continue;
     const CheckedPair& pair = clearance_.pairs()[r];
     return finish(MotionResult::kNoClearMotion,
-                  why + format("; the predefined trajectory brings %s and %s to %.4f m (< %.4f m)",
+                  why + fmt::format("; the predefined trajectory brings {} and {} to {:.4f} m (< {:.4f} m)",
                                pair.link_a.c_str(), pair.link_b.c_str(), least[r], required[r]));
   }
   out->predefined = true;

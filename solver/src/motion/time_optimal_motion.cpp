@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <string>
 #include <utility>
+
+#include <fmt/format.h>
 
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "ipopt_application.hpp"
@@ -115,8 +116,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   const double miss = std::max((q_end - input.qf).cwiseAbs().maxCoeff(),
                                (v_end - vf).cwiseAbs().maxCoeff());
   if (miss > 1e-6) {
-    char text[96];
-    std::snprintf(text, sizeof text, "the solution ends %.3g away from the target state", miss);
+    std::string text = fmt::format("the solution ends {:.3g} away from the target state", miss);
     return fail(output, MotionResult::kSolverFailed, text);
   }
   if (!output->limits.ok) {

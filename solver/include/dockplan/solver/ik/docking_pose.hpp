@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dockplan/solver/kinematics/approach_geometry.hpp"
+#include "dockplan/solver/kinematics/joint_distance.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::solver {
@@ -55,8 +56,8 @@ struct DockingPoseOptions {
   std::vector<double> joint_weights;
   /// Reference configuration a redundant solve stays nearest to; empty = the seed [empty].
   std::vector<double> reference;
-  /// Two poses closer than this (max joint difference, rad) are one pose [1e-5].
-  double duplicate_tolerance_rad = 1e-5;
+  /// Two poses closer than this (joint_distance(), rad or m) are one pose [kSamePoseTolerance].
+  double duplicate_tolerance_rad = kSamePoseTolerance;
 };
 
 /// All docking poses of a path and, when there are none, why.
@@ -108,8 +109,8 @@ class DockingPoseSolver {
   /// Moves each joint by whole turns into its limits where that is possible (continuous joints
   /// into (-π, π]); the pose is unchanged.
   void wrap_into_limits(JointVector* q) const;
-  /// True when a and b are the same pose (max joint difference, whole turns ignored for
-  /// continuous joints, below options().duplicate_tolerance_rad).
+  /// True when a and b are the same pose: joint_distance(chain(), a, b) below
+  /// options().duplicate_tolerance_rad (false when either holds NaN).
   bool same_pose(const JointVector& a, const JointVector& b) const;
 
  private:

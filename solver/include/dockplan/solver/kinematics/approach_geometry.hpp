@@ -69,6 +69,17 @@ class ApproachPath {
   Eigen::Vector3d p_DP_;
 };
 
+/// The vehicle attitude a grasp frame belongs to: direction.R_DG(roll_rad) equals it.
+struct GraspAttitude {
+  ApproachDirection direction;
+  double roll_rad;  ///< in (-π, π]
+};
+
+/// Inverts ApproachDirection::R_DG(roll): the one inversion of the grasp frame (undo the half
+/// turn about z, read the travel direction off x and the roll off the projection-plane basis).
+/// Throws std::invalid_argument (`pitch`) when the frame's travel direction is vertical.
+GraspAttitude attitude_of_grasp(const Eigen::Matrix3d& R_DG);
+
 /// The approach a grasp frame belongs to: the vehicle attitude whose grasp frame is R_DG and the
 /// path through p_DG (offsets u, v and along-path s relative to the reference point p_DR).
 struct GraspedPath {
@@ -79,7 +90,7 @@ struct GraspedPath {
   double s_m;
 };
 
-/// Inverts R_DG(roll) and ApproachPath::point(s): throws std::invalid_argument (`pitch`) when the
+/// Inverts R_DG(roll) (attitude_of_grasp) and ApproachPath::point(s): throws std::invalid_argument (`pitch`) when the
 /// frame's travel direction is vertical.
 GraspedPath path_of_grasp(const Eigen::Matrix3d& R_DG, const Eigen::Vector3d& p_DG,
                           const Eigen::Vector3d& p_DR);

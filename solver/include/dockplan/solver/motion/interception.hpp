@@ -109,8 +109,4 @@ class InterceptionPlanner {
   std::unique_ptr<DockingPoseSolver> poses_;  // its deterministic seeds and pose utilities
 };
 
-/// The grasp frame's attitude as the vehicle's heading ψ, pitch θ and roll φ (rad), inverting
-/// ApproachDirection(ψ, θ).R_DG(φ); used to build test and benchmark vehicles from a pose.
-Eigen::Vector3d heading_pitch_roll_of_grasp_frame(const Eigen::Matrix3d& R_DG);
-
 }  // namespace dockplan::solver
