@@ -5,6 +5,7 @@ dockplan_module(planner
   DEPENDS
     dockplan::solver
     nlohmann_json::nlohmann_json
+    fmt::fmt  # docking_controller.hpp formats into its fixed buffers
   PRIVATE_DEPENDS
     CGAL::CGAL
     yaml-cpp

@@ -3,11 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <set>
 #include <sstream>
 #include <string>
 #include <string_view>
+
+#include <fmt/format.h>
 
 #include "dockplan/planner/analysis_files.hpp"
 
@@ -16,12 +17,6 @@ namespace {
 
 constexpr int kLevels = 24;  // colour steps of the red → green scale
 constexpr const char* kNoPose = "#c8c8c8";
-
-std::string fmt(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
 
 // Text from files (model and study names) as SVG character data: a name holding <, & or quotes
 // would otherwise end the element or break the document.
@@ -46,8 +41,7 @@ std::string scale_colour(double t) {
   t = std::clamp(t, 0.0, 1.0);
   const double r = t < 0.5 ? 1.0 : 2.0 * (1.0 - t);
   const double g = t < 0.5 ? 2.0 * t : 1.0;
-  char buffer[16];
-  std::snprintf(buffer, sizeof buffer, "#%02x%02x%02x", static_cast<int>(std::lround(215 * r + 20)),
+  std::string buffer = fmt::format("#{:02x}{:02x}{:02x}", static_cast<int>(std::lround(215 * r + 20)),
                 static_cast<int>(std::lround(175 * g + 30)), 40);
   return buffer;
 }
@@ -86,8 +80,8 @@ void draw_map(std::ostringstream& svg, const DirectionAnalysis& d, const Panel& 
       int end = i + 1;
       while (end < n && level(d, static_cast<std::size_t>(end * n + j), top) == lv) ++end;
       const std::string colour = lv < 0 ? kNoPose : scale_colour((lv + 0.5) / kLevels);
-      svg << "<rect x=\"" << fmt("%.2f", p.x(i)) << "\" y=\"" << fmt("%.2f", p.y(j + 1)) << "\" width=\""
-          << fmt("%.2f", (end - i) * p.cell() + 0.4) << "\" height=\"" << fmt("%.2f", p.cell() + 0.4)
+      svg << "<rect x=\"" << fmt::format("{:.2f}", p.x(i)) << "\" y=\"" << fmt::format("{:.2f}", p.y(j + 1)) << "\" width=\""
+          << fmt::format("{:.2f}", (end - i) * p.cell() + 0.4) << "\" height=\"" << fmt::format("{:.2f}", p.cell() + 0.4)
           << "\" fill=\"" << colour << "\"/>\n";
       i = end;
     }
@@ -104,10 +98,10 @@ void draw_contour(std::ostringstream& svg, const DirectionAnalysis& d, const Pan
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       if (!in_Q(i, j)) continue;
-      if (!in_Q(i - 1, j)) svg << "M" << fmt("%.2f", p.x(i)) << " " << fmt("%.2f", p.y(j)) << "V" << fmt("%.2f", p.y(j + 1));
-      if (!in_Q(i + 1, j)) svg << "M" << fmt("%.2f", p.x(i + 1)) << " " << fmt("%.2f", p.y(j)) << "V" << fmt("%.2f", p.y(j + 1));
-      if (!in_Q(i, j - 1)) svg << "M" << fmt("%.2f", p.x(i)) << " " << fmt("%.2f", p.y(j)) << "H" << fmt("%.2f", p.x(i + 1));
-      if (!in_Q(i, j + 1)) svg << "M" << fmt("%.2f", p.x(i)) << " " << fmt("%.2f", p.y(j + 1)) << "H" << fmt("%.2f", p.x(i + 1));
+      if (!in_Q(i - 1, j)) svg << "M" << fmt::format("{:.2f}", p.x(i)) << " " << fmt::format("{:.2f}", p.y(j)) << "V" << fmt::format("{:.2f}", p.y(j + 1));
+      if (!in_Q(i + 1, j)) svg << "M" << fmt::format("{:.2f}", p.x(i + 1)) << " " << fmt::format("{:.2f}", p.y(j)) << "V" << fmt::format("{:.2f}", p.y(j + 1));
+      if (!in_Q(i, j - 1)) svg << "M" << fmt::format("{:.2f}", p.x(i)) << " " << fmt::format("{:.2f}", p.y(j)) << "H" << fmt::format("{:.2f}", p.x(i + 1));
+      if (!in_Q(i, j + 1)) svg << "M" << fmt::format("{:.2f}", p.x(i)) << " " << fmt::format("{:.2f}", p.y(j + 1)) << "H" << fmt::format("{:.2f}", p.x(i + 1));
     }
   }
   svg << "\"/>\n";
@@ -116,20 +110,20 @@ void draw_contour(std::ostringstream& svg, const DirectionAnalysis& d, const Pan
 void draw_legend(std::ostringstream& svg, double x, double y, double width, double top, double v_th) {
   const double h = 14.0;
   for (int k = 0; k < kLevels; ++k) {
-    svg << "<rect x=\"" << fmt("%.2f", x + width * k / kLevels) << "\" y=\"" << y << "\" width=\""
-        << fmt("%.2f", width / kLevels + 0.3) << "\" height=\"" << h << "\" fill=\""
+    svg << "<rect x=\"" << fmt::format("{:.2f}", x + width * k / kLevels) << "\" y=\"" << y << "\" width=\""
+        << fmt::format("{:.2f}", width / kLevels + 0.3) << "\" height=\"" << h << "\" fill=\""
         << scale_colour((k + 0.5) / kLevels) << "\"/>\n";
   }
   svg << "<rect x=\"" << x << "\" y=\"" << y << "\" width=\"" << width << "\" height=\"" << h
       << "\" fill=\"none\" stroke=\"#333\"/>\n";
   const double xt = x + width * std::min(1.0, v_th / top);
-  svg << "<line x1=\"" << fmt("%.2f", xt) << "\" y1=\"" << y - 3 << "\" x2=\"" << fmt("%.2f", xt) << "\" y2=\""
+  svg << "<line x1=\"" << fmt::format("{:.2f}", xt) << "\" y1=\"" << y - 3 << "\" x2=\"" << fmt::format("{:.2f}", xt) << "\" y2=\""
       << y + h + 3 << "\" stroke=\"#000\" stroke-width=\"2\"/>\n";
   svg << "<text x=\"" << x << "\" y=\"" << y + h + 14 << "\">0</text>\n";
   svg << "<text x=\"" << x + width << "\" y=\"" << y + h + 14 << "\" text-anchor=\"end\">"
-      << fmt("%.3g", top) << " m/s</text>\n";
-  svg << "<text x=\"" << fmt("%.2f", xt) << "\" y=\"" << y - 6 << "\" text-anchor=\"middle\">v_th "
-      << fmt("%.3g", v_th) << "</text>\n";
+      << fmt::format("{:.3g}", top) << " m/s</text>\n";
+  svg << "<text x=\"" << fmt::format("{:.2f}", xt) << "\" y=\"" << y - 6 << "\" text-anchor=\"middle\">v_th "
+      << fmt::format("{:.3g}", v_th) << "</text>\n";
   svg << "<rect x=\"" << x + width + 80 << "\" y=\"" << y << "\" width=\"" << h << "\" height=\"" << h
       << "\" fill=\"" << kNoPose << "\" stroke=\"#333\"/>\n";
   svg << "<text x=\"" << x + width + 80 + h + 5 << "\" y=\"" << y + h - 2 << "\">no docking pose</text>\n";
@@ -159,9 +153,9 @@ void draw_circle(std::ostringstream& svg, const Panel& p, const Analysis& a, con
   const double ci = (o.u_m + grid.extent_m) / grid.step_m + 0.5;
   const double cj = (o.v_m + grid.extent_m) / grid.step_m + 0.5;
   const double r = o.radius_m / grid.step_m * p.cell();
-  svg << "<circle cx=\"" << fmt("%.2f", p.x(ci)) << "\" cy=\"" << fmt("%.2f", p.y(cj)) << "\" r=\""
-      << fmt("%.2f", r) << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" shape-rendering=\"geometricPrecision\"" << dash << "/>\n";
-  svg << "<circle cx=\"" << fmt("%.2f", p.x(ci)) << "\" cy=\"" << fmt("%.2f", p.y(cj))
+  svg << "<circle cx=\"" << fmt::format("{:.2f}", p.x(ci)) << "\" cy=\"" << fmt::format("{:.2f}", p.y(cj)) << "\" r=\""
+      << fmt::format("{:.2f}", r) << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" shape-rendering=\"geometricPrecision\"" << dash << "/>\n";
+  svg << "<circle cx=\"" << fmt::format("{:.2f}", p.x(ci)) << "\" cy=\"" << fmt::format("{:.2f}", p.y(cj))
       << "\" r=\"5\" fill=\"" << colour << "\" stroke=\"#fff\"/>\n";
 }
 
@@ -179,16 +173,16 @@ std::string dockability_svg(const Analysis& analysis) {
   svg << header(std::max(width, 820.0), height);
   svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Dockability m(P) of " << xml_text(analysis.model_name)
       << ", study " << xml_text(analysis.study.name) << ": headings across, pitches bottom to top; in each panel u right, v up, &#177;"
-      << fmt("%g", analysis.study.grid.extent_m) << " m</text>\n";
+      << fmt::format("{:g}", analysis.study.grid.extent_m) << " m</text>\n";
   for (int c = 0; c < columns; ++c) {
     svg << "<text x=\"" << left + c * (panel + gap) + panel / 2 << "\" y=\"" << topm - 8
-        << "\" text-anchor=\"middle\">heading " << fmt("%g", headings[static_cast<std::size_t>(c)]) << "&#176;</text>\n";
+        << "\" text-anchor=\"middle\">heading " << fmt::format("{:g}", headings[static_cast<std::size_t>(c)]) << "&#176;</text>\n";
   }
   // Highest pitch on top.
   auto row_y = [&](int r) { return topm + (rows - 1 - r) * (panel + gap); };
   for (int r = 0; r < rows; ++r) {
     svg << "<text x=\"" << left - 8 << "\" y=\"" << row_y(r) + panel / 2 << "\" text-anchor=\"end\">pitch "
-        << fmt("%g", pitches[static_cast<std::size_t>(r)]) << "&#176;</text>\n";
+        << fmt::format("{:g}", pitches[static_cast<std::size_t>(r)]) << "&#176;</text>\n";
   }
   for (const auto& d : analysis.directions) {
     const int c = static_cast<int>(std::find(headings.begin(), headings.end(), d.direction.heading_deg) - headings.begin());
@@ -212,8 +206,8 @@ std::string direction_svg(const Analysis& analysis, std::size_t index) {
   std::ostringstream svg;
   svg << header(left + size + 260.0, topm + size + 150.0);
   svg << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << xml_text(analysis.model_name) << ", heading "
-      << fmt("%g", d.direction.heading_deg) << "&#176;, pitch " << fmt("%g", d.direction.pitch_deg)
-      << "&#176;: guaranteed region (m &#8805; " << fmt("%g", analysis.study.v_th_mps)
+      << fmt::format("{:g}", d.direction.heading_deg) << "&#176;, pitch " << fmt::format("{:g}", d.direction.pitch_deg)
+      << "&#176;: guaranteed region (m &#8805; " << fmt::format("{:g}", analysis.study.v_th_mps)
       << " m/s) and optimal approach paths</text>\n";
   const Panel p{left, topm, size, grid.n};
   draw_map(svg, d, p, top);
@@ -224,10 +218,10 @@ std::string direction_svg(const Analysis& analysis, std::size_t index) {
   const double tick = grid.extent_m >= 1.0 ? 0.5 : grid.extent_m / 2.0;
   for (double t = -std::floor(grid.extent_m / tick) * tick; t <= grid.extent_m + 1e-9; t += tick) {
     const double idx = (t + grid.extent_m) / grid.step_m + 0.5;
-    svg << "<text x=\"" << fmt("%.1f", p.x(idx)) << "\" y=\"" << topm + size + 16
-        << "\" text-anchor=\"middle\">" << fmt("%g", t) << "</text>\n";
-    svg << "<text x=\"" << left - 6 << "\" y=\"" << fmt("%.1f", p.y(idx) + 4) << "\" text-anchor=\"end\">"
-        << fmt("%g", t) << "</text>\n";
+    svg << "<text x=\"" << fmt::format("{:.1f}", p.x(idx)) << "\" y=\"" << topm + size + 16
+        << "\" text-anchor=\"middle\">" << fmt::format("{:g}", t) << "</text>\n";
+    svg << "<text x=\"" << left - 6 << "\" y=\"" << fmt::format("{:.1f}", p.y(idx) + 4) << "\" text-anchor=\"end\">"
+        << fmt::format("{:g}", t) << "</text>\n";
   }
   svg << "<text x=\"" << left + size / 2 << "\" y=\"" << topm + size + 32
       << "\" text-anchor=\"middle\">u (m, along h: vehicle's left)</text>\n";
@@ -235,8 +229,8 @@ std::string direction_svg(const Analysis& analysis, std::size_t index) {
       << ")\" text-anchor=\"middle\">v (m, along w)</text>\n";
   // Central approach path.
   const double c0 = grid.extent_m / grid.step_m + 0.5;
-  svg << "<path d=\"M" << fmt("%.2f", p.x(c0) - 6) << " " << fmt("%.2f", p.y(c0)) << "h12M" << fmt("%.2f", p.x(c0))
-      << " " << fmt("%.2f", p.y(c0) - 6) << "v12\" stroke=\"#000\" stroke-width=\"1.5\"/>\n";
+  svg << "<path d=\"M" << fmt::format("{:.2f}", p.x(c0) - 6) << " " << fmt::format("{:.2f}", p.y(c0)) << "h12M" << fmt::format("{:.2f}", p.x(c0))
+      << " " << fmt::format("{:.2f}", p.y(c0) - 6) << "v12\" stroke=\"#000\" stroke-width=\"1.5\"/>\n";
   double y = topm + size + 56;
   if (d.mec) draw_circle(svg, p, analysis, *d.mec, "#1f4fd1", " stroke-dasharray=\"8 5\"");
   if (d.inscribed) draw_circle(svg, p, analysis, *d.inscribed, "#b0179a", "");
@@ -245,15 +239,15 @@ std::string direction_svg(const Analysis& analysis, std::size_t index) {
     y += 17;
   };
   if (d.mec) {
-    line("dashed: minimal enclosing circle of Q (paper), centre (" + fmt("%.3f", d.mec->u_m) + ", " +
-             fmt("%.3f", d.mec->v_m) + ") m, r " + fmt("%.3f", d.mec->radius_m) + " m, guaranteed offset " +
-             fmt("%.3f", d.mec->guaranteed_offset_m) + " m",
+    line("dashed: minimal enclosing circle of Q (paper), centre (" + fmt::format("{:.3f}", d.mec->u_m) + ", " +
+             fmt::format("{:.3f}", d.mec->v_m) + ") m, r " + fmt::format("{:.3f}", d.mec->radius_m) + " m, guaranteed offset " +
+             fmt::format("{:.3f}", d.mec->guaranteed_offset_m) + " m",
          "#1f4fd1");
   }
   if (d.inscribed) {
-    line("solid: largest circle inside Q, centre (" + fmt("%.3f", d.inscribed->u_m) + ", " +
-             fmt("%.3f", d.inscribed->v_m) + ") m, guaranteed offset " +
-             fmt("%.3f", d.inscribed->guaranteed_offset_m) + " m",
+    line("solid: largest circle inside Q, centre (" + fmt::format("{:.3f}", d.inscribed->u_m) + ", " +
+             fmt::format("{:.3f}", d.inscribed->v_m) + ") m, guaranteed offset " +
+             fmt::format("{:.3f}", d.inscribed->guaranteed_offset_m) + " m",
          "#b0179a");
   }
   if (!d.mec) line("the guaranteed region is empty: no optimal approach path", "#000");

@@ -1,10 +1,11 @@
 #include "dockplan/planner/analysis_files.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include <fmt/format.h>
 #include "atomic_file.hpp"
 
 namespace dockplan::planner {
@@ -12,19 +13,17 @@ namespace {
 
 std::string fixed(double value, int decimals) {
   if (!std::isfinite(value)) return "n/a";
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  std::string buffer = fmt::format("{:.{}f}", value, decimals);
   return buffer;
 }
 
 std::string optimal_cells(const std::optional<OptimalPath>& o) {
-  char buffer[96];
+  std::string buffer;
   if (!o) {
-    std::snprintf(buffer, sizeof buffer, "%-16s %7s %8s", "-", "-", "-");
+    buffer = fmt::format("{:<16} {:>7} {:>8}", "-", "-", "-");
   } else {
-    char centre[48];
-    std::snprintf(centre, sizeof centre, "(%.3f,%.3f)", o->u_m, o->v_m);
-    std::snprintf(buffer, sizeof buffer, "%-16s %7.3f %8.3f", centre, o->radius_m, o->guaranteed_offset_m);
+    std::string centre = fmt::format("({:.3f},{:.3f})", o->u_m, o->v_m);
+    buffer = fmt::format("{:<16} {:7.3f} {:8.3f}", centre, o->radius_m, o->guaranteed_offset_m);
   }
   return buffer;
 }
@@ -47,12 +46,11 @@ std::string summary_text(const Analysis& analysis) {
       << (s.collision_checking ? "on (clearance " + fixed(s.clearance_m, 3) + " m)" : std::string("off"))
       << ", branch policy " << to_string(s.branch_policy) << ", t_AP "
       << (s.acceleration_aware ? "rest-to-rest under acceleration limits" : "velocity limits only") << "\n\n";
-  char line[320];
-  std::snprintf(line, sizeof line, "%7s %6s %8s %6s %6s %7s | %-16s %7s %8s | %-16s %7s %8s | %8s\n", "heading",
+  std::string line = fmt::format("{:>7} {:>6} {:>8} {:>6} {:>6} {:>7} | {:<16} {:>7} {:>8} | {:<16} {:>7} {:>8} | {:>8}\n", "heading",
                 "pitch", "feasible", "poses", "Q", "max m", "MEC centre", "r", "offset", "inscribed centre", "r",
                 "offset", "spearman");
   out << line;
-  std::snprintf(line, sizeof line, "%7s %6s %8s %6s %6s %7s | %-16s %7s %8s | %-16s %7s %8s | %8s\n", "deg", "deg",
+  line = fmt::format("{:>7} {:>6} {:>8} {:>6} {:>6} {:>7} | {:<16} {:>7} {:>8} | {:<16} {:>7} {:>8} | {:>8}\n", "deg", "deg",
                 "paths", "", "paths", "m/s", "(u,v) m", "m", "m", "(u,v) m", "m", "m", "manip~m");
   out << line;
   for (const auto& d : analysis.directions) {
@@ -60,7 +58,7 @@ std::string summary_text(const Analysis& analysis) {
     for (double m : d.metric_mps) {
       if (std::isfinite(m)) top = std::max(top, m);
     }
-    std::snprintf(line, sizeof line, "%7g %6g %8d %6zu %6d %7.3f | %s | %s | %8s\n", d.direction.heading_deg,
+    line = fmt::format("{:7g} {:6g} {:8} {:6} {:6} {:7.3f} | {} | {} | {:>8}\n", d.direction.heading_deg,
                   d.direction.pitch_deg, d.feasible.count, d.poses.size(), d.guaranteed.count, top,
                   optimal_cells(d.mec).c_str(), optimal_cells(d.inscribed).c_str(),
                   fixed(d.manipulability_spearman, 3).c_str());
@@ -74,8 +72,7 @@ std::string summary_text(const Analysis& analysis) {
 }
 
 std::string direction_figure_name(const StudyDirection& direction) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "direction_%g_%g.svg", direction.heading_deg, direction.pitch_deg);
+  std::string buffer = fmt::format("direction_{:g}_{:g}.svg", direction.heading_deg, direction.pitch_deg);
   return buffer;
 }
 

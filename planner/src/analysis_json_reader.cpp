@@ -170,13 +170,15 @@ class Reader {
       if (!row[0].is_number_integer() || !row[1].is_number_integer()) {
         fail(field, "starts with " + row[0].dump() + ", " + row[1].dump() + ", expected the integers i, j");
       }
-      pose.i = row[0].get<int>();
-      pose.j = row[1].get<int>();
-      if (pose.i * n + pose.j != static_cast<int>(path) || pose.i < 0 || pose.j < 0 || pose.j >= n) {
+      const long long i = row[0].get<long long>();
+      const long long j = row[1].get<long long>();
+      if (i < 0 || i >= n || j < 0 || j >= n || i * n + j != static_cast<long long>(path)) {
         fail(field, "is for path (" + row[0].dump() + ", " + row[1].dump() + "), but pose_count puts it on path (" +
                         std::to_string(path / static_cast<std::size_t>(n)) + ", " +
                         std::to_string(path % static_cast<std::size_t>(n)) + ")");
       }
+      pose.i = static_cast<int>(i);
+      pose.j = static_cast<int>(j);
       // A docking pose is finite: null (NaN or Inf when written) is a corrupt file, not a value.
       pose.s_m = finite(row[2], field + "[2] (s)");
       pose.q.resize(dof);
@@ -204,10 +206,6 @@ class Reader {
     study.grid = {.extent_m = get<double>(grid, "extent_m", "study.grid."),
                   .step_m = get<double>(grid, "step_m", "study.grid."),
                   .n = get<int>(grid, "n", "study.grid.")};
-    if (!(study.grid.step_m > 0.0)) fail("study.grid.step_m", std::to_string(study.grid.step_m) + ": must be > 0");
-    if (study.grid.n < 1 || std::abs(2.0 * study.grid.extent_m / study.grid.step_m + 1.0 - study.grid.n) > 1e-6) {
-      fail("study.grid.n", std::to_string(study.grid.n) + ": must be 2 extent_m / step_m + 1");
-    }
     study.d_th_m = get<double>(s, "d_th_m", where);
     study.v_th_mps = get<double>(s, "v_th_mps", where);
     const auto mode = get<std::string>(s, "orientation_mode", where);
@@ -244,6 +242,13 @@ class Reader {
                                                   ", " + std::to_string(d.pitch_deg) + ") deg");
       }
       study.directions.push_back(d);
+    }
+    // The service re-analyses with this study (on-demand directions): it obeys a study file's
+    // rules.
+    try {
+      validate_study(study, origin_, where);
+    } catch (const StudyError& e) {
+      throw AnalysisFileError(e.what());
     }
     return study;
   }

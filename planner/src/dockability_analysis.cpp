@@ -4,16 +4,18 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "dockplan/planner/approach_region.hpp"
 #include "dockplan/planner/dockability_metric.hpp"
 #include "dockplan/planner/optimal_approach_path.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
+#include "dockplan/solver/kinematics/joint_distance.hpp"
 #include "dockplan/solver/kinematics/reach.hpp"
 #include "parallel_for.hpp"
 
@@ -24,9 +26,7 @@ using solver::DockingPose;
 using solver::JointVector;
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-// Two poses of one path closer than this (largest joint difference) are the same pose.
-constexpr double kDuplicateRad = 1e-5;
-// A neighbour's pose this close (largest joint difference) to a pose a path already has is on
+// A neighbour's pose this close (solver::joint_distance) to a pose a path already has is on
 // that branch: seeding from it again would only find the same pose.
 constexpr double kSameBranchRad = 0.15;
 
@@ -44,29 +44,6 @@ struct DirectionWork {
   std::vector<PathState> paths;
 };
 
-class JointDistance {
- public:
-  explicit JointDistance(const solver::KinematicChain& chain) {
-    for (const auto& joint : chain.joints()) wraps_.push_back(joint.type == solver::JointType::kContinuous);
-  }
-  // Largest joint difference (continuous joints the short way round).
-  double operator()(const JointVector& a, const JointVector& b) const {
-    double d = 0.0;
-    for (int i = 0; i < a.size(); ++i) {
-      double diff = std::abs(a[i] - b[i]);
-      if (wraps_[static_cast<std::size_t>(i)]) {
-        diff = std::fmod(diff, 2.0 * std::numbers::pi);
-        diff = std::min(diff, 2.0 * std::numbers::pi - diff);
-      }
-      d = std::max(d, diff);
-    }
-    return d;
-  }
-
- private:
-  std::vector<bool> wraps_;
-};
-
 class Analyzer {
  public:
   Analyzer(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
@@ -75,7 +52,6 @@ class Analyzer {
         study_(study),
         options_(options),
         solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study, options)),
-        distance_(chain),
         p_DR_(chain.X_R_fixed(study.reference_link).translation()),
         origin_(chain.joint(0).X_PJ.translation()),
         reach_(solver::reach_upper_bound(chain)),
@@ -127,10 +103,10 @@ class Analyzer {
       collect(static_cast<std::size_t>(d), &out);
       evaluate_direction(study_, chain_, &out);
       work_[static_cast<std::size_t>(d)].paths = {};  // free the working copy
-      char line[320];
-      std::snprintf(line, sizeof line,
-                    "direction %d/%zu (heading %g deg, pitch %g deg): %d feasible, %d guaranteed paths; "
-                    "continuation solves per sweep %s",
+      std::string line;
+      line = fmt::format(
+                    "direction {}/{} (heading {:g} deg, pitch {:g} deg): {} feasible, {} guaranteed paths; "
+                    "continuation solves per sweep {}",
                     ++directions_done, work_.size(), out.direction.heading_deg, out.direction.pitch_deg,
                     out.feasible.count, out.guaranteed.count, solves.c_str());
       report(line);
@@ -176,7 +152,7 @@ class Analyzer {
   // Adds pose unless the path has it already; true when it was new.
   bool add(PathState& state, const DockingPose& pose, long stamp) const {
     for (const auto& known : state.poses) {
-      if (distance_(known.q, pose.q) < kDuplicateRad) return false;
+      if (solver_.same_pose(known.q, pose.q)) return false;
     }
     state.poses.push_back(pose);
     state.stamp.push_back(stamp);
@@ -227,7 +203,7 @@ class Analyzer {
       for (std::size_t p = 0; p < other.poses.size(); ++p) {
         if (other.stamp[p] <= own.looked) continue;
         const JointVector& q = other.poses[p].q;
-        auto near = [&](const JointVector& x) { return distance_(x, q) < kSameBranchRad; };
+        auto near = [&](const JointVector& x) { return solver::joint_distance(chain_, x, q) < kSameBranchRad; };
         if (std::any_of(own.poses.begin(), own.poses.end(), [&](const DockingPose& x) { return near(x.q); })) continue;
         if (std::any_of(seeds->begin(), seeds->end(), near)) continue;
         seeds->push_back(q);
@@ -261,8 +237,7 @@ class Analyzer {
   void report(const std::string& line) {
     if (!options_.progress) return;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-    char prefix[32];
-    std::snprintf(prefix, sizeof prefix, "[%6.2f s] ", s);
+    std::string prefix = fmt::format("[{:6.2f} s] ", s);
     const std::lock_guard lock(progress_mutex_);
     options_.progress(prefix + line);
   }
@@ -271,7 +246,6 @@ class Analyzer {
   const Study& study_;
   const AnalysisOptions& options_;
   solver::DockingPoseSolver solver_;
-  JointDistance distance_;
   Eigen::Vector3d p_DR_;
   Eigen::Vector3d origin_;
   double reach_;
@@ -366,6 +340,9 @@ void evaluate_direction(const Study& study, const solver::KinematicChain& chain,
 
 Analysis analyze(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
                  const Study& study, const AnalysisOptions& options) {
+  const std::string origin = "study '" + study.name + "'";
+  validate_study(study, origin);
+  check_study_reach(study, chain, origin);
   Analyzer analyzer(chain, clearance, study, options);
   return analyzer.run();
 }

@@ -8,18 +8,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "dockplan/solver/kinematics/joint_distance.hpp"
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 
 namespace dockplan::planner {
 namespace {
-
-double wrapped(double dq) {
-  const double two_pi = 2.0 * std::numbers::pi;
-  double r = std::fmod(dq, two_pi);
-  if (r > std::numbers::pi) r -= two_pi;
-  if (r < -std::numbers::pi) r += two_pi;
-  return r;
-}
 
 std::vector<bool> wrapping_joints(const solver::KinematicChain& chain) {
   std::vector<bool> wraps;
@@ -73,7 +66,7 @@ double TransferTime::operator()(const solver::JointVector& q_from,
   double t = 0.0;
   for (int i = 0; i < q_from.size(); ++i) {
     double dq = q_to[i] - q_from[i];
-    if (wraps_[static_cast<std::size_t>(i)]) dq = wrapped(dq);
+    if (wraps_[static_cast<std::size_t>(i)]) dq = solver::wrapped_angle(dq);
     if (std::isnan(dq)) {
       throw std::invalid_argument("TransferTime: joint " + std::to_string(i) + " moves from " +
                                   std::to_string(q_from[i]) + " to " + std::to_string(q_to[i]) +

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <cstdio>
 #include <list>
 #include <mutex>
 #include <numbers>
@@ -16,6 +15,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <fmt/format.h>
 
 namespace dockplan::planner {
 namespace {
@@ -27,12 +28,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // Thrown from the analysis's progress callback to end a solve at shutdown; not a
 // std::exception, so nothing on the way mistakes it for a failure.
 struct Cancelled {};
-
-std::string format(const char* pattern, auto... values) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, pattern, values...);
-  return buffer;
-}
 
 }  // namespace
 
@@ -90,7 +85,7 @@ OnDemandPlanner::OnDemandPlanner(const Analysis& analysis, const solver::Kinemat
       options_(options),
       state_(std::make_unique<State>()) {
   const auto bad = [](const char* field, double value, const char* rule) {
-    throw std::invalid_argument(format("%s = %.9g: %s", field, value, rule));
+    throw std::invalid_argument(fmt::format("{} = {:.9g}: {}", field, value, rule));
   };
   if (!(options.bound_rad >= 0.0 && options.bound_rad <= std::numbers::pi)) {
     bad("on-demand bound_rad", options.bound_rad, "must be in [0, pi]");
@@ -134,8 +129,8 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
   const StudyDirection& near = analysis_.directions[static_cast<std::size_t>(nearest)].direction;
   const Eigen::Vector3d d = solver::travel_direction(query.heading_rad, query.pitch_rad);
   const double max_error = study_.options().max_direction_error_rad;
-  const std::string asked = format("heading %.3f deg, pitch %.3f deg is %.3f deg from the nearest analysed "
-                                   "direction (heading %g deg, pitch %g deg)",
+  const std::string asked = fmt::format("heading {:.3f} deg, pitch {:.3f} deg is {:.3f} deg from the nearest analysed "
+                                   "direction (heading {:g} deg, pitch {:g} deg)",
                                    query.heading_rad / kDeg, query.pitch_rad / kDeg, study_angle / kDeg,
                                    near.heading_deg, near.pitch_deg);
   State& s = *state_;
@@ -155,12 +150,12 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
     return solved->answer(query);
   }
   if (!(options_.bound_rad > 0.0)) {
-    answer.message = asked + format(": farther than max_direction_error %.3f deg, and on-demand solving is off "
+    answer.message = asked + fmt::format(": farther than max_direction_error {:.3f} deg, and on-demand solving is off "
                                     "(bound 0 deg)", max_error / kDeg);
     return answer;
   }
   if (study_angle > options_.bound_rad) {
-    answer.message = asked + format(": beyond the on-demand bound of %.3f deg", options_.bound_rad / kDeg);
+    answer.message = asked + fmt::format(": beyond the on-demand bound of {:.3f} deg", options_.bound_rad / kDeg);
     return answer;
   }
   if (s.stopping) {
@@ -171,8 +166,8 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
   const auto busy = [&](const char* why) {
     ++s.counters.busy;
     answer.status = PlanStatus::kBusy;
-    answer.message = asked + format(": within the on-demand bound of %.3f deg, but %s (%zu directions "
-                                    "pending, %zu queries waiting); ask again later",
+    answer.message = asked + fmt::format(": within the on-demand bound of {:.3f} deg, but {} ({} directions "
+                                    "pending, {} queries waiting); ask again later",
                                     options_.bound_rad / kDeg, why, s.pending.size(), s.waiting);
     return answer;
   };
@@ -214,7 +209,7 @@ void OnDemandPlanner::run() {
     ++s.counters.solves_started;
     lock.unlock();
 
-    const std::string name = format("heading %g deg, pitch %g deg", direction.heading_deg, direction.pitch_deg);
+    const std::string name = fmt::format("heading {:g} deg, pitch {:g} deg", direction.heading_deg, direction.pitch_deg);
     log("on-demand solve of " + name + ": started");
     const auto started = std::chrono::steady_clock::now();
     std::shared_ptr<State::Solved> solved;
@@ -261,7 +256,7 @@ void OnDemandPlanner::run() {
 
     if (solved) {
       const DirectionAnalysis& d = solved->analysis.directions.front();
-      log(format("on-demand solve of %s: done in %.3f s, %d feasible and %d guaranteed paths; %zu queries answered",
+      log(fmt::format("on-demand solve of {}: done in {:.3f} s, {} feasible and {} guaranteed paths; {} queries answered",
                  name.c_str(), seconds, d.feasible.count, d.guaranteed.count, waiters.size()));
     } else {
       log("on-demand solve of " + name + ": failed: " + error);

@@ -5,10 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace dockplan::planner {
 namespace {
@@ -17,8 +18,7 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 
 std::string describe(const char* field, double value, const char* rule) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "%s = %.9g: %s", field, value, rule);
+  std::string buffer = fmt::format("{} = {:.9g}: {}", field, value, rule);
   return buffer;
 }
 

@@ -135,6 +135,36 @@ std::string error_after(const std::function<void(nlohmann::json&)>& edit) {
   return "";
 }
 
+// The embedded study obeys a study file's rules: the service re-analyses with it.
+TEST(AnalysisFiles, TheEmbeddedStudyIsValidatedLikeAStudyFile) {
+  const auto expect_error = [](const std::string& error, const std::string& part) {
+    EXPECT_NE(error.find(part), std::string::npos) << "error: '" << error << "', expected to contain '" << part << "'";
+  };
+  expect_error(error_after([](nlohmann::json& j) { j["study"]["d_th_m"] = 1e12; }),
+               "test.json: study.d_th_m = 1e+12: must be at most grid.extent_m = 0.4");
+  expect_error(error_after([](nlohmann::json& j) { j["study"]["d_th_m"] = 0.05; }),
+               "test.json: study.d_th_m = 0.05: must be above grid.step_m = 0.1");
+  expect_error(error_after([](nlohmann::json& j) { j["study"]["v_th_mps"] = -1.0; }),
+               "test.json: study.v_th_mps = -1: must be finite and >= 0");
+  expect_error(error_after([](nlohmann::json& j) { j["study"]["clearance_m"] = -0.5; }),
+               "test.json: study.clearance_m = -0.5: must be finite and >= 0");
+  expect_error(error_after([](nlohmann::json& j) { j["study"]["vehicle_roll_rad"] = 4.0; }),
+               "test.json: study.vehicle_roll_rad = 4: must be within");
+  expect_error(error_after([](nlohmann::json& j) { j["study"]["reference_link"] = ""; }),
+               "test.json: study.reference_link: must not be empty");
+  expect_error(error_after([](nlohmann::json& j) {
+                 j["study"]["grid"] = {{"extent_m", 1000.0}, {"step_m", 1.0}, {"n", 2001}};
+               }),
+               "test.json: study.grid.extent_m = 1000: must be at most 100");
+  expect_error(error_after([](nlohmann::json& j) {
+                 j["study"]["grid"] = {{"extent_m", 0.4}, {"step_m", 0.0}, {"n", 9}};
+               }),
+               "test.json: study.grid.step_m = 0: must be > 0");
+  // A pose row for a path far outside the grid: refused, not an overflowing index.
+  expect_error(error_after([](nlohmann::json& j) { j["directions"][0]["poses"][0][0] = 2147483647; }),
+               "directions[0].poses[0]: is for path (2147483647, ");
+}
+
 TEST(AnalysisFiles, MalformedFilesNameTheField) {
   EXPECT_EQ(error_after([](nlohmann::json&) {}), "");
   const auto expect_error = [](const std::string& error, const std::string& part) {
@@ -169,7 +199,7 @@ TEST(AnalysisFiles, MalformedFilesNameTheField) {
                }),
                "directions[0].poses: has ");
   expect_error(error_after([](nlohmann::json& j) { j["study"]["grid"]["n"] = 7; }),
-               "study.grid.n: 7: must be 2 extent_m / step_m + 1");
+               "test.json: study.grid.n = 7: must be 2 extent_m / step_m + 1 = 9");
   expect_error(error_after([](nlohmann::json& j) { j["study"]["grid"]["step_m"] = "0.1"; }),
                "study.grid.step_m: is string, expected a number");
   expect_error(error_after([](nlohmann::json& j) { j["directions"][1]["heading_deg"] = 200; }),

@@ -1,10 +1,13 @@
 #include "dockplan/planner/study.hpp"
 
+#include <cmath>
 #include <numbers>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "dockplan/planner/dockability_analysis.hpp"
 
 namespace dockplan::planner {
 namespace {
@@ -133,6 +136,20 @@ TEST(Study, SizeKeysHaveUpperBoundsNamingKeyValueAndBound) {
               AllOf(HasSubstr("directions x 5^2 paths"), HasSubstr("more than 50000000 paths")));
 }
 
+TEST(Study, DirectionCountsAreRefusedBeforeTheyAreLaidOut) {
+  // 8000 x 8000 listed directions: refused by count, not after laying out 64 million of them.
+  std::string list = "[0";
+  for (int k = 1; k < 8000; ++k) list += ",0";
+  list += "]";
+  EXPECT_THAT(error_of("directions: {heading_deg: " + list + ", pitch_deg: " + list +
+                       "}\ngrid: {extent_m: 0.2, step_m: 0.1}\nd_th_m: 0.15\nv_th_mps: 0.1\n"),
+              AllOf(HasSubstr("directions = 8000 headings x 8000 pitches"), HasSubstr("more than 50000000 paths")));
+  // A range whose count overflows: named by its step, not an empty list.
+  EXPECT_THAT(error_of("directions: {heading_deg: {from: 0, to: 1e300, step: 1e-300}, pitch_deg: [0]}\n"
+                       "grid: {extent_m: 0.2, step_m: 0.1}\nd_th_m: 0.15\nv_th_mps: 0.1\n"),
+              HasSubstr("directions.heading_deg.step = 1e-300: gives more than 10000 values"));
+}
+
 TEST(Study, BadValuesAreNamed) {
   EXPECT_THAT(error_of(kValid + "orientation_mode: sideways\n"), HasSubstr("orientation_mode = sideways"));
   EXPECT_THAT(error_of(kValid + "branch_policy: worst\n"), HasSubstr("branch_policy = worst"));
@@ -153,6 +170,13 @@ TEST(Study, BadValuesAreNamed) {
   EXPECT_THAT(error_of("directions: [1, 2\n"), HasSubstr("malformed YAML"));
 }
 
+// yaml-cpp throws its own error for a key that is not a scalar: the study names it instead
+// (found by the fuzz target).
+TEST(Study, AKeyThatIsNotANameIsAStudyError) {
+  EXPECT_THAT(error_of(kValid + "? [a, b]\n: 1\n"), HasSubstr("s.yaml: <top level>: the key at line 8 is not a name"));
+  EXPECT_THAT(error_of("directions: {? {x: 1}: 2}\n"), HasSubstr("s.yaml: directions: the key at line 1 is not a name"));
+}
+
 TEST(Study, MissingFileIsNamed) {
   try {
     load_study("/nonexistent/study.yaml");
@@ -160,6 +184,86 @@ TEST(Study, MissingFileIsNamed) {
   } catch (const StudyError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/study.yaml"));
   }
+}
+
+const solver::KinematicChain& reference_chain() {
+  static const auto chain = solver::KinematicChain::FromUrdfFile(DOCKPLAN_SOURCE_DIR "/models/reference_5dof.urdf");
+  return chain;
+}
+
+std::string reach_error(const Study& study) {
+  try {
+    check_study_reach(study, reference_chain(), "s.yaml");
+  } catch (const StudyError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Study, TheGridExtentIsBoundedByTheArmsReach) {
+  const double bound = study_extent_bound(parse_study(kValid, "s.yaml"), reference_chain());
+  // The reference arm reaches 1 m (reach_upper_bound sums its links); every shipped study fits.
+  EXPECT_GT(bound, 2.0);
+  EXPECT_LT(bound, 3.0);
+  for (const char* name : {"quick", "reference", "docking"}) {
+    const Study study = load_study(std::string(DOCKPLAN_SOURCE_DIR) + "/models/studies/" + name + ".yaml");
+    EXPECT_EQ(reach_error(study), "no error") << name;
+  }
+  const auto hitl = solver::KinematicChain::FromUrdfFile(DOCKPLAN_SOURCE_DIR "/models/hitl_4dof.urdf");
+  EXPECT_NO_THROW(check_study_reach(load_study(DOCKPLAN_SOURCE_DIR "/models/studies/hitl.yaml"), hitl, "hitl.yaml"));
+  // 50 m on a 1 m arm: within the file's own bounds, refused for this arm.
+  const Study wide = parse_study(R"(
+directions: {heading_deg: [180], pitch_deg: [0]}
+grid: {extent_m: 50, step_m: 0.5}
+d_th_m: 1
+v_th_mps: 0.1
+)", "s.yaml");
+  EXPECT_THAT(reach_error(wide), AllOf(HasSubstr("s.yaml: grid.extent_m = 50: must be at most "),
+                                       HasSubstr(" m, twice what arm "), HasSubstr("reference link base_link")));
+}
+
+TEST(Study, AnalyzeRefusesAStudyWiderThanTheArmReaches) {
+  const Study wide = parse_study(R"(
+name: wide
+directions: {heading_deg: [180], pitch_deg: [0]}
+grid: {extent_m: 20, step_m: 0.5}
+d_th_m: 1
+v_th_mps: 0.1
+)", "wide.yaml");
+  try {
+    analyze(reference_chain(), nullptr, wide);
+    FAIL() << "a 20 m grid on a 1 m arm was analysed";
+  } catch (const StudyError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("study 'wide': grid.extent_m = 20: must be at most 2.2 m"));
+  }
+}
+
+TEST(Study, ValidationAppliesToStudiesNotReadFromAFile) {
+  Study study = parse_study(kValid, "s.yaml");
+  EXPECT_NO_THROW(validate_study(study, "built"));
+  const auto error = [](const Study& s) {
+    try {
+      validate_study(s, "built", "study.");
+    } catch (const StudyError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  Study bad = study;
+  bad.grid.n = 7;
+  EXPECT_THAT(error(bad), HasSubstr("built: study.grid.n = 7: must be 2 extent_m / step_m + 1 = 25"));
+  bad = study;
+  bad.d_th_m = 1e12;
+  EXPECT_THAT(error(bad), HasSubstr("built: study.d_th_m = 1e+12: must be at most grid.extent_m = 1.2"));
+  bad = study;
+  bad.directions.clear();
+  EXPECT_THAT(error(bad), HasSubstr("built: study.directions: must give at least one direction"));
+  bad = study;
+  bad.directions[0].pitch_deg = std::nan("");
+  EXPECT_THAT(error(bad), HasSubstr("built: study.directions.pitch_deg = nan"));
+  bad = study;
+  bad.vehicle_roll_rad = 7.0;
+  EXPECT_THAT(error(bad), HasSubstr("built: study.vehicle_roll_rad = 7"));
 }
 
 }  // namespace

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
 
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/solver/motion/synchronized_profile.hpp"
@@ -17,14 +19,16 @@ namespace {
 constexpr int kPendingCapacity = 64;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-std::string format(const char* pattern, auto... values) {
-  char buffer[320];
-  std::snprintf(buffer, sizeof buffer, pattern, values...);
-  return buffer;
+// Formats into a fixed buffer (no allocation on the control thread): a text longer than the
+// buffer is cut at its end, and always terminated.
+template <std::size_t N, typename... Args>
+void format_into(std::array<char, N>& buffer, fmt::format_string<Args...> pattern, Args&&... args) {
+  static_assert(N > 0);
+  *fmt::format_to_n(buffer.data(), N - 1, pattern, std::forward<Args>(args)...).out = '\0';
 }
 
 void require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok) throw std::invalid_argument(format("ControllerOptions::%s = %g: %s", field, value, rule));
+  if (!ok) throw std::invalid_argument(fmt::format("ControllerOptions::{} = {:g}: {}", field, value, rule));
 }
 
 void validate(const ControllerOptions& o) {
@@ -65,7 +69,7 @@ void validate(const ControllerOptions& o) {
 // The analysis with the metric that holds on the real arm (see DockingController).
 Analysis acceleration_aware(const Analysis& analysis, const solver::KinematicChain& chain) {
   if (static_cast<int>(analysis.joint_names.size()) != chain.dof()) {
-    throw std::invalid_argument(format("analysis has %d joints, the chain %d",
+    throw std::invalid_argument(fmt::format("analysis has {} joints, the chain {}",
                                        static_cast<int>(analysis.joint_names.size()), chain.dof()));
   }
   Analysis out = analysis;
@@ -232,7 +236,7 @@ IntakeResult DockingController::offer_vehicle_state(const VehicleStateSample& sa
   }
   if (slot < 0 && rate_count_ < kMaxRateSources) {
     slot = rate_count_++;
-    std::snprintf(rates_[slot].name.data(), rates_[slot].name.size(), "%s", checked.source.c_str());
+    format_into(rates_[slot].name, "{}", checked.source);
   }
   if (slot >= 0) {
     SourceRate& r = rates_[slot];
@@ -297,7 +301,7 @@ CommandOutcome DockingController::start(const solver::ApproachDirection& directi
   query.nominal = options_.nominal;
   const PlanAnswer answer = lookup_.answer(query);
   if (answer.status != PlanStatus::kOk || !answer.nominal) {
-    return refuse(format("refused: START for heading %.3f deg, pitch %.3f deg: %s (%s)",
+    return refuse(fmt::format("refused: START for heading {:.3f} deg, pitch {:.3f} deg: {} ({})",
                          direction.heading() * kRadToDeg, direction.pitch() * kRadToDeg,
                          std::string(to_string(answer.status)).c_str(), answer.message.c_str()));
   }
@@ -588,8 +592,8 @@ std::optional<PhaseEvent> DockingController::tick_preparation(double now_s, doub
 }
 
 template <typename... Args>
-void DockingController::set_detail(const char* pattern, Args... args) {
-  std::snprintf(pending_detail_.data(), pending_detail_.size(), pattern, args...);
+void DockingController::set_detail(fmt::format_string<Args...> pattern, Args&&... args) {
+  format_into(pending_detail_, pattern, std::forward<Args>(args)...);
 }
 
 // The vehicle's state: fresh, on a path of Q, drifting slower than that path's metric allows.
@@ -616,7 +620,7 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   }
   const PathPrediction& p = prediction_;
   if (!p.current.in_guaranteed_region) {
-    set_detail("path (u, v) = (%.3f, %.3f) m, m(P) = %.3f m/s", p.u_m, p.v_m, p.current.metric_mps);
+    set_detail("path (u, v) = ({:.3f}, {:.3f}) m, m(P) = {:.3f} m/s", p.u_m, p.v_m, p.current.metric_mps);
     return PhaseEvent::kVehicleLeftRegion;
   }
   // The first fix of a position-only source says nothing about velocity: judge from the second.
@@ -624,13 +628,13 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   const double confident =
       p.lateral_speed_mps - options_.lateral_speed_sigmas * p.lateral_speed_std_mps;
   if (estimator_.updates() >= 1 && confident > allowed) {
-    set_detail("%.3f m/s (%.3f m/s less %.1f sigma) > (1 - margin) m(P) = %.3f m/s, m(P) = "
-               "%.3f m/s", confident, p.lateral_speed_mps, options_.lateral_speed_sigmas,
+    set_detail("{:.3f} m/s ({:.3f} m/s less {:.1f} sigma) > (1 - margin) m(P) = {:.3f} m/s, m(P) = "
+               "{:.3f} m/s", confident, p.lateral_speed_mps, options_.lateral_speed_sigmas,
                allowed, p.current.metric_mps);
     return PhaseEvent::kLateralSpeedExceeded;
   }
   if (!std::isfinite(p.predicted_u_m) || !std::isfinite(p.predicted_v_m)) {
-    set_detail("predicted path (u, v) = (%g, %g) m is not finite", p.predicted_u_m,
+    set_detail("predicted path (u, v) = ({:g}, {:g}) m is not finite", p.predicted_u_m,
                p.predicted_v_m);
     return PhaseEvent::kNoDockingPose;
   }
@@ -653,15 +657,15 @@ void DockingController::stale_detail(double state_age_s) {
     const SourceRate& r = tick_rates_[best];
     const double needed = r.period_s + r.latency_s;
     if (needed > options_.state_timeout_s) {
-      set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f); source '%s' arrives "
-                 "every %.2f s, %.2f s late: raise --state-timeout above its period + latency, "
-                 "%.2f s",
+      set_detail("newest vehicle state {:.3f} s old (state_timeout_s = {:.3f}); source '{}' arrives "
+                 "every {:.2f} s, {:.2f} s late: raise --state-timeout above its period + latency, "
+                 "{:.2f} s",
                  state_age_s, options_.state_timeout_s, r.name.data(), r.period_s, r.latency_s,
                  needed);
       return;
     }
   }
-  set_detail("newest vehicle state %.3f s old (state_timeout_s = %.3f)", state_age_s,
+  set_detail("newest vehicle state {:.3f} s old (state_timeout_s = {:.3f})", state_age_s,
              options_.state_timeout_s);
 }
 
@@ -711,7 +715,7 @@ std::optional<PhaseEvent> DockingController::update_target(const solver::Approac
   if (!pose) {
     target_qd_.setZero();
     if (++ik_failures_ < options_.ik_failure_ticks) return std::nullopt;
-    set_detail("path (u, v) = (%.3f, %.3f) m, %d ticks without a pose", path.u(), path.v(),
+    set_detail("path (u, v) = ({:.3f}, {:.3f}) m, {} ticks without a pose", path.u(), path.v(),
                ik_failures_);
     return PhaseEvent::kNoDockingPose;
   }
@@ -746,11 +750,11 @@ std::optional<PhaseEvent> DockingController::judge_tracking(Phase phase,
     // judged against the plan (a stalled arm leaves it), not against the grasp point.
     const double plan_error = (tcp - chain_.tip_pose(replan_q_.data()).p_RT).norm();
     if (bound_applies && plan_error > tracking_bound_m_) {
-      set_detail("%.3f m from the re-plan's TCP > bound %.3f m", plan_error, tracking_bound_m_);
+      set_detail("{:.3f} m from the re-plan's TCP > bound {:.3f} m", plan_error, tracking_bound_m_);
       return PhaseEvent::kTrackingErrorExceeded;
     }
   } else if (bound_applies && tracking_error_m_ > tracking_bound_m_) {
-    set_detail("%.3f m > bound %.3f m", tracking_error_m_, tracking_bound_m_);
+    set_detail("{:.3f} m > bound {:.3f} m", tracking_error_m_, tracking_bound_m_);
     return PhaseEvent::kTrackingErrorExceeded;
   }
   if (phase == Phase::kDocking) {
@@ -762,7 +766,7 @@ std::optional<PhaseEvent> DockingController::judge_tracking(Phase phase,
                         tracking_error_m_ <= options_.capture_tolerance_m;
   capture_held_s_ = in_reach ? capture_held_s_ + dt : 0.0;
   if (in_reach && capture_held_s_ >= options_.capture_dwell_s) {
-    set_detail("distance %.3f m, tracking error %.4f m, held %.2f s", p.distance_to_grasp_m,
+    set_detail("distance {:.3f} m, tracking error {:.4f} m, held {:.2f} s", p.distance_to_grasp_m,
                tracking_error_m_, capture_held_s_);
     return PhaseEvent::kCaptureConditionsHeld;
   }
@@ -837,8 +841,8 @@ void DockingController::maybe_request_replan(double now_s, const char* why) {
 }
 
 template <typename... Args>
-void DockingController::drop_replan(const char* pattern, Args... args) {
-  std::snprintf(replan_drop_.data(), replan_drop_.size(), pattern, args...);
+void DockingController::drop_replan(fmt::format_string<Args...> pattern, Args&&... args) {
+  format_into(replan_drop_, pattern, std::forward<Args>(args)...);
   replan_active_ = false;
   ++replans_dropped_;
 }
@@ -856,14 +860,14 @@ void DockingController::pick_up_replan(double now_s) {
   const Replan& p = *replan_;
   const double age = now_s - p.t0_s;
   if (!p.ok) {
-    drop_replan("failed: %s", p.message.c_str());
+    drop_replan("failed: {}", p.message.c_str());
   } else if (p.epoch != phase_entries_) {
-    drop_replan("stale: requested in an earlier phase (picked up %.3f s later)", age);
+    drop_replan("stale: requested in an earlier phase (picked up {:.3f} s later)", age);
   } else if (age > options_.replan_max_age_s) {
-    drop_replan("stale: picked up %.3f s after its request (replan_max_age_s = %.3f)", age,
+    drop_replan("stale: picked up {:.3f} s after its request (replan_max_age_s = {:.3f})", age,
                 options_.replan_max_age_s);
   } else if (age >= p.trajectory.duration()) {
-    drop_replan("stale: its %.3f s trajectory ended before the pick-up %.3f s later",
+    drop_replan("stale: its {:.3f} s trajectory ended before the pick-up {:.3f} s later",
                 p.trajectory.duration(), age);
   } else {
     replan_active_ = true;
@@ -882,8 +886,8 @@ bool DockingController::track_replan(double now_s, double dt) {
   const solver::ApproachDirection& d = *run_->direction;
   const double lateral = std::hypot(d.h().dot(off), d.w().dot(off));
   if (lateral > options_.replan_agreement_m) {
-    drop_replan("disagrees: the prediction is %.3f m from its interception point "
-                "(replan_agreement_m = %.3f)", lateral, options_.replan_agreement_m);
+    drop_replan("disagrees: the prediction is {:.3f} m from its interception point "
+                "(replan_agreement_m = {:.3f})", lateral, options_.replan_agreement_m);
     return false;
   }
   const double t = now_s - p.t0_s;
@@ -972,7 +976,7 @@ TickResult DockingController::tick_impl(double now_s, Setpoint* out) {
     // Nothing to integrate.
   } else if (is_active(phase) && joints_stale) {
     hold(step_dt);
-    set_detail("newest joint state %.3f s old (joint_state_timeout_s = %.3f)",
+    set_detail("newest joint state {:.3f} s old (joint_state_timeout_s = {:.3f})",
                joint_copy_valid_ ? now_s - joint_copy_.stamp_s : INFINITY,
                options_.joint_state_timeout_s);
     event = PhaseEvent::kJointStatesStale;

@@ -2,23 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace dockplan::planner::docking {
 namespace {
-
-std::string format(const char* pattern, auto... values) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, pattern, values...);
-  return buffer;
-}
 
 // The first non-finite entry of a 3-vector, named "field.x" etc., or empty.
 std::string non_finite(const Eigen::Vector3d& v, const char* field) {
   static const char* const axes[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
-    if (!std::isfinite(v[k])) return format("%s.%s = %g: must be finite", field, axes[k], v[k]);
+    if (!std::isfinite(v[k])) return fmt::format("{}.{} = {:g}: must be finite", field, axes[k], v[k]);
   }
   return {};
 }
@@ -41,14 +36,14 @@ std::string_view to_string(IntakeCode code) {
 StateIntake::StateIntake(const IntakeOptions& options) : options_(options) {
   const auto positive = [](double value, const char* name) {
     if (!std::isfinite(value) || value <= 0.0) {
-      throw std::invalid_argument(format("%s = %g: must be finite and > 0", name, value));
+      throw std::invalid_argument(fmt::format("{} = {:g}: must be finite and > 0", name, value));
     }
   };
   positive(options.max_speed_mps, "max_speed_mps");
   positive(options.quaternion_tolerance, "quaternion_tolerance");
   positive(options.covariance_symmetry_tolerance, "covariance_symmetry_tolerance");
   if (options.max_sources < 1 || options.max_sources > static_cast<int>(sources_.size())) {
-    throw std::invalid_argument(format("max_sources = %d: must be in [1, %d]", options.max_sources,
+    throw std::invalid_argument(fmt::format("max_sources = {}: must be in [1, {}]", options.max_sources,
                                        static_cast<int>(sources_.size())));
   }
 }
@@ -69,7 +64,7 @@ void StateIntake::reset_sources() { source_count_ = 0; }
 
 IntakeResult StateIntake::check(VehicleStateSample* s) {
   if (!std::isfinite(s->stamp_s)) {
-    return reject(IntakeCode::kNonFinite, format("stamp_s = %g: must be finite", s->stamp_s));
+    return reject(IntakeCode::kNonFinite, fmt::format("stamp_s = {:g}: must be finite", s->stamp_s));
   }
   for (const auto& [v, name] : {std::pair{&s->p_DV, "p_DV"}, std::pair{&s->v_DV_mps, "v_DV_mps"},
                                 std::pair{&s->omega_rps, "omega_rps"}}) {
@@ -81,49 +76,49 @@ IntakeResult StateIntake::check(VehicleStateSample* s) {
   static const char* const q_names[4] = {"x", "y", "z", "w"};
   for (int k = 0; k < 4; ++k) {
     if (!std::isfinite(q[k])) {
-      return reject(IntakeCode::kNonFinite, format("q_DV.%s = %g: must be finite", q_names[k], q[k]));
+      return reject(IntakeCode::kNonFinite, fmt::format("q_DV.{} = {:g}: must be finite", q_names[k], q[k]));
     }
   }
   for (int k = 0; k < 36; ++k) {
     if (!std::isfinite(s->covariance[k])) {
       return reject(IntakeCode::kNonFinite,
-                    format("covariance[%d] = %g: must be finite", k, s->covariance[k]));
+                    fmt::format("covariance[{}] = {:g}: must be finite", k, s->covariance[k]));
     }
   }
   const double norm = q.norm();
   if (std::abs(norm - 1.0) > options_.quaternion_tolerance) {
     return reject(IntakeCode::kBadQuaternion,
-                  format("q_DV norm = %.9g: must be 1 within %g", norm, options_.quaternion_tolerance));
+                  fmt::format("q_DV norm = {:.9g}: must be 1 within {:g}", norm, options_.quaternion_tolerance));
   }
   for (int r = 0; r < 6; ++r) {
     const double d = s->covariance[r * 6 + r];
     if (d < 0.0) {
       return reject(IntakeCode::kBadCovariance,
-                    format("covariance[%d] = %g: diagonal must be >= 0", r * 6 + r, d));
+                    fmt::format("covariance[{}] = {:g}: diagonal must be >= 0", r * 6 + r, d));
     }
     for (int c = r + 1; c < 6; ++c) {
       const double a = s->covariance[r * 6 + c], b = s->covariance[c * 6 + r];
       if (std::abs(a - b) > options_.covariance_symmetry_tolerance * std::max(1.0, std::abs(a))) {
         return reject(IntakeCode::kBadCovariance,
-                      format("covariance[%d] = %g but covariance[%d] = %g: must be symmetric",
+                      fmt::format("covariance[{}] = {:g} but covariance[{}] = {:g}: must be symmetric",
                              r * 6 + c, a, c * 6 + r, b));
       }
     }
   }
   const double speed = s->v_DV_mps.norm();
   if (speed > options_.max_speed_mps) {
-    return reject(IntakeCode::kTooFast, format("|v_DV_mps| = %g m/s: above max_speed_mps = %g",
+    return reject(IntakeCode::kTooFast, fmt::format("|v_DV_mps| = {:g} m/s: above max_speed_mps = {:g}",
                                                speed, options_.max_speed_mps));
   }
   const int slot = source_slot(s->source);
   if (slot == -2) {
     return reject(IntakeCode::kTooManySources,
-                  format("source = '%.40s': more than max_sources = %d sources",
+                  fmt::format("source = '{:.40}': more than max_sources = {} sources",
                          s->source.c_str(), options_.max_sources));
   }
   if (slot >= 0 && !(s->stamp_s > sources_[slot].stamp_s)) {
     return reject(IntakeCode::kStampNotIncreasing,
-                  format("stamp_s = %.9g from source '%.40s': not after its previous %.9g",
+                  fmt::format("stamp_s = {:.9g} from source '{:.40}': not after its previous {:.9g}",
                          s->stamp_s, s->source.c_str(), sources_[slot].stamp_s));
   }
   if (slot >= 0) {

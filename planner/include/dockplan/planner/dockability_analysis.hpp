@@ -28,7 +28,9 @@ struct AnalysisOptions {
 /// Runs the analysis of study on chain. clearance may be null; it is used only when the study
 /// has collision_checking (then it must not be null: std::invalid_argument). Fills every field
 /// of Analysis except model_sha256 and limits_sha256 (the caller knows the files). Throws
-/// std::invalid_argument when the study's reference link is not a link fixed to the chain's root.
+/// StudyError (origin "study '<name>'") when the study breaks validate_study() or its grid is
+/// wider than study_extent_bound() on this chain, and std::invalid_argument when the study's
+/// reference link is not a link fixed to the chain's root.
 Analysis analyze(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
                  const Study& study, const AnalysisOptions& options = {});
 

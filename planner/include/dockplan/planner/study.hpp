@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dockplan/solver/ik/docking_pose.hpp"
+#include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::planner {
 
@@ -82,5 +83,24 @@ Study load_study(const std::filesystem::path& path);
 
 /// The same from YAML text; `origin` names the source in error messages.
 Study parse_study(const std::string& yaml_text, const std::string& origin);
+
+/// The rules every study obeys, wherever it comes from (a study file, the `study` an
+/// analysis.json embeds): at least one direction, headings within [-360, 360] deg, pitches within
+/// (-90, 90) deg, 0 < grid.extent_m <= 100 m, grid.step_m > 0 dividing 2 extent into at most 2000
+/// whole steps, grid.n = 2 extent / step + 1, step < d_th_m <= extent, at most 5e7 paths and 1e10
+/// metric neighbour visits in all, v_th_mps and clearance_m finite and >= 0, |vehicle_roll_rad|
+/// <= π, a reference link. Throws StudyError "<origin>: <prefix><key> = <value>: <rule>".
+void validate_study(const Study& study, const std::string& origin, const std::string& prefix = "");
+
+/// The largest grid.extent_m a study may have on chain, m: twice the farthest offset at which a
+/// path can still pass within the arm's sound reach bound (solver::reach_upper_bound) of its first
+/// joint, seen from the study's reference point. Throws std::invalid_argument when the chain has
+/// no reference link of that name.
+double study_extent_bound(const Study& study, const solver::KinematicChain& chain);
+
+/// Refuses a study whose grid.extent_m exceeds study_extent_bound(study, chain): StudyError
+/// naming origin, <prefix>grid.extent_m, its value and the bound.
+void check_study_reach(const Study& study, const solver::KinematicChain& chain, const std::string& origin,
+                       const std::string& prefix = "");
 
 }  // namespace dockplan::planner

@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/core.h>
+
 #include "dockplan/planner/analysis.hpp"
 #include "dockplan/planner/docking/docking_phase.hpp"
 #include "dockplan/planner/docking/path_prediction.hpp"
@@ -276,14 +278,14 @@ class DockingController {
   void hold(double dt);
   void apply_event(std::optional<PhaseEvent> event, std::uint64_t command_epoch_seen);
   template <typename... Args>
-  void set_detail(const char* pattern, Args... args);
+  void set_detail(fmt::format_string<Args...> pattern, Args&&... args);
   void publish_status();
   void replan_worker();
   void maybe_request_replan(double now_s, const char* why);
   void pick_up_replan(double now_s);
   bool track_replan(double now_s, double dt);
   template <typename... Args>
-  void drop_replan(const char* pattern, Args... args);
+  void drop_replan(fmt::format_string<Args...> pattern, Args&&... args);
   double time_to_reach() const;
 
   const solver::KinematicChain& chain_;
