@@ -16,6 +16,8 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(Threads REQUIRED)
 # DDS-Security enclave checks (transport/src/participant_security.cpp): the OpenSSL Fast DDS uses.
 find_package(OpenSSL 3 REQUIRED)
+# Checked formatting (format strings checked at compile time) for messages and file text.
+find_package(fmt 9 REQUIRED)
 
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge)
 

@@ -75,7 +75,7 @@ struct TranscriptionProblem {
   double smoothing_weight = 0.0;  ///< w in the objective T + w ∫ |q̈|² dt
   /// Use the condensed formulation when the problem allows it (see above) [true].
   bool condense = true;
-  /// Piecewise-linear accelerations (zero at both ends) under limits->jerk [false]; condensed
+  /// Piecewise-linear accelerations (zero at both ends) under limits->jerk() [false]; condensed
   /// formulation only (solve() throws std::invalid_argument otherwise).
   bool jerk_limited = false;
   /// Warm start: duration and the state at each knot (dof x N+1).
@@ -95,8 +95,9 @@ struct TranscriptionSolution {
   int position_rows_joints = 0;  ///< condensed: joints that carried position rows
 };
 
-/// Owns one configured IpoptApplication (print_level 0) and solves problems with it. Not
-/// thread-safe; one per thread.
+/// Owns configured Ipopt sessions (ipopt_application.hpp: each use, its destruction included,
+/// holds the process's Ipopt lock) and solves problems with them. Not thread-safe: one owner
+/// thread at a time.
 class TranscriptionSolver {
  public:
   struct Settings {
