@@ -133,11 +133,13 @@ int bridge(const BridgeArgs& args) {
   if (gantry_bridge) gantry_bridge->stop();
   const auto c = arm_bridge.counters();
   std::fprintf(stderr,
-               "dockplan bridge: %s: stopped after %llu cycles; setpoints %llu received, %llu refused; %llu "
-               "watchdog holds, %llu device errors\n",
+               "dockplan bridge: %s: stopped after %llu %s; setpoints %llu received, %llu refused; %llu "
+               "watchdog %s, %llu device %s\n",
                signal_number == SIGINT ? "SIGINT" : "SIGTERM", static_cast<unsigned long long>(c.cycles),
-               static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.refused),
-               static_cast<unsigned long long>(c.holds), static_cast<unsigned long long>(c.device_errors));
+               c.cycles == 1 ? "cycle" : "cycles", static_cast<unsigned long long>(c.received),
+               static_cast<unsigned long long>(c.refused), static_cast<unsigned long long>(c.holds),
+               c.holds == 1 ? "hold" : "holds", static_cast<unsigned long long>(c.device_errors),
+               c.device_errors == 1 ? "error" : "errors");
   return 0;
 }
 
@@ -146,7 +148,7 @@ int bridge(const BridgeArgs& args) {
 Command add_bridge_command(CLI::App& app) {
   auto args = std::make_shared<BridgeArgs>();
   CLI::App* sub = app.add_subcommand("bridge", "Hardware bridge: joint setpoints over DDS to a device, joint states back");
-  sub->add_option("--device", args->device, "sim (simulated arm) or mock (loopback: echoes commands)")
+  sub->add_option("--device", args->device, "Device: sim (simulated arm) or mock (loopback: echoes commands)")
       ->capture_default_str();
   sub->add_option("--config", args->config,
                   "simulated-arm file: PID presets and actuator (default: models/hitl_4dof.pid.yaml)");

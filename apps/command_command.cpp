@@ -14,6 +14,7 @@
 
 #include "command.hpp"
 #include "dds_options.hpp"
+#include "exit_codes.hpp"
 #include "dockplan/msg/CommandRequest.h"
 #include "dockplan/msg/DockingStatus.h"
 #include "dockplan/msg/DockingStatusPubSubTypes.h"
@@ -45,12 +46,26 @@ std::uint8_t command_byte(const std::string& name) {
   throw std::invalid_argument("command = '" + name + "': must be start, abort or reset");
 }
 
+std::string degrees(double value) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%g°", value);
+  return buffer;
+}
+
 void check(const CommandArgs& args) {
   if (args.command == "start" && !std::isfinite(args.heading_deg)) {
     throw std::invalid_argument("start needs --heading DEG (and --pitch DEG, default 0)");
   }
   if (args.command != "start" && std::isfinite(args.heading_deg)) {
     throw std::invalid_argument("--heading is for start only, not " + args.command);
+  }
+  // The service checks the request in radians; the flags are degrees: check them here, in them.
+  if (args.command == "start" && std::abs(args.heading_deg) > 360.0) {
+    throw std::invalid_argument("--heading = " + degrees(args.heading_deg) + ", outside [-360°, 360°]");
+  }
+  if (!(std::abs(args.pitch_deg) < 90.0)) {
+    throw std::invalid_argument("--pitch = " + degrees(args.pitch_deg) +
+                                ", outside (-90°, 90°): a path must not be vertical");
   }
   if (!(args.timeout_s > 0.0 && args.timeout_s <= 3600.0)) {
     throw std::invalid_argument("--timeout = " + std::to_string(args.timeout_s) + " s: must be in (0, 3600]");
@@ -117,7 +132,7 @@ int run(const CommandArgs& args) {
     std::cerr << "dockplan command: no reply from a docking service on " << args.dds.describe()
               << " within " << args.timeout_s << " s (" << transport::to_string(result.call)
               << "): is `dockplan serve` running on that domain?\n";
-    return 2;
+    return kExitUsage;
   }
   if (args.json) {
     std::cout << nlohmann::json{{"accepted", result.accepted},
@@ -130,7 +145,7 @@ int run(const CommandArgs& args) {
                 result.message.c_str(), transport::PhaseName(result.phase).c_str());
   }
   if (result.accepted && args.follow_s > 0.0) follow(participant, args.follow_s, args.json);
-  return result.accepted ? 0 : 3;
+  return result.accepted ? kExitOk : kExitNo;
 }
 
 }  // namespace
@@ -138,16 +153,15 @@ int run(const CommandArgs& args) {
 Command add_command_command(CLI::App& app) {
   auto args = std::make_shared<CommandArgs>();
   CLI::App* sub = app.add_subcommand("command", "Send a docking command (start, abort, reset) to dockplan serve");
-  sub->add_option("command", args->command, "start, abort or reset")->required();
-  sub->add_option("--heading", args->heading_deg, "start: approach direction's heading, deg");
-  sub->add_option("--pitch", args->pitch_deg, "start: approach direction's pitch, deg")->capture_default_str();
+  sub->add_option("command", args->command, "What to send: start, abort or reset")->required();
+  sub->add_option("--heading", args->heading_deg, "With start: the approach direction's heading, deg");
+  sub->add_option("--pitch", args->pitch_deg, "With start: the approach direction's pitch, deg")->capture_default_str();
   sub->add_option("--timeout", args->timeout_s, "how long to wait for the reply, s")->capture_default_str();
   sub->add_option("--follow", args->follow_s,
                   "then print the docking status as it changes, for up to this long, s (0: don't)")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "one JSON object per line");
   add_dds_flags(sub, &args->dds);
-  sub->footer("Exit codes: 0 accepted, 2 no docking service answered, 3 refused (the reply says why).");
   return {sub, [args]() { return run(*args); }};
 }
 

@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
+#include "exit_codes.hpp"
 #include "model_paths.hpp"
 
 namespace dockplan::apps {
@@ -37,6 +38,44 @@ nlohmann::json tcp_json(const solver::KinematicChain& chain, const solver::Joint
   const Eigen::Quaterniond quaternion(X.linear());
   return {{"position_m", {X.translation().x(), X.translation().y(), X.translation().z()}},
           {"quaternion_xyzw", {quaternion.x(), quaternion.y(), quaternion.z(), quaternion.w()}}};
+}
+
+// A value as printed with `decimals` decimals, without the "-0.0000" of a tiny negative number.
+std::string fixed(double value, int decimals) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  std::string text = buffer;
+  if (text.find_first_not_of("-0.") == std::string::npos && text.front() == '-') text.erase(0, 1);
+  return text;
+}
+
+std::string joint_value(const solver::Joint& joint, double value) {
+  return joint.is_prismatic() ? fixed(value, 3) + " m" : fixed(value / kDegree, 1) + "°";
+}
+
+// Why a path where no seed converged has no pose: the constraint binding its nearest attempt.
+std::string nearest_text(const solver::KinematicChain& chain, const solver::NearestAttempt& a) {
+  const std::string short_of = "the nearest attempt stops " + fixed(a.position_error_m, 3) +
+                               " m from the path and " + fixed(a.orientation_error_rad / kDegree, 1) +
+                               "° from the grasp orientation";
+  switch (a.binding) {
+    case solver::NoPoseReason::kJointLimits: {
+      const solver::Joint& j = chain.joint(a.joint);
+      return "joint limits: no seed converged; " + short_of + " with " + j.name + " at " +
+             joint_value(j, a.q[a.joint]) + ", outside its limits [" + joint_value(j, j.limits.lower) +
+             ", " + joint_value(j, j.limits.upper) + "]";
+    }
+    case solver::NoPoseReason::kCollision:
+      return "collision: no seed converged; " + short_of + " with " + a.link_a + " and " + a.link_b +
+             " " + fixed(a.clearance_m, 3) + " m apart, closer than the clearance";
+    case solver::NoPoseReason::kOutOfReach:
+      return "out of reach: no seed converged; " + short_of +
+             ", within the limits and clear (the path passes " + fixed(a.path_distance_m, 3) +
+             " m from the " + chain.joint(0).name + " joint; the links add up to " +
+             fixed(a.reach_bound_m, 3) + " m)";
+    default:
+      return "not found: no seed converged to a docking pose";
+  }
 }
 
 std::string reason_text(solver::NoPoseReason reason) {
@@ -68,6 +107,10 @@ int run_ik(const IkArgs& args) {
   const solver::ApproachPath path(direction, args.offset[0], args.offset[1],
                                   chain.X_R_fixed("base_link").translation());
   const solver::PathPoses result = solver.solve_all(path);
+  std::optional<solver::NearestAttempt> nearest;
+  if (result.poses.empty() && result.reason == solver::NoPoseReason::kNotFound) {
+    nearest = solver.nearest_attempt(path);
+  }
 
   if (args.json) {
     nlohmann::json poses = nlohmann::json::array();
@@ -83,25 +126,40 @@ int run_ik(const IkArgs& args) {
                           {"roll_deg", args.roll_deg},       {"offset_m", args.offset},
                           {"mode", args.mode},               {"poses", poses}};
     if (result.poses.empty()) out["reason"] = std::string(solver::to_string(result.reason));
+    if (nearest && nearest->binding != solver::NoPoseReason::kNone) {
+      out["nearest_attempt"] = {
+          {"binding", std::string(solver::to_string(nearest->binding))},
+          {"q", std::vector<double>(nearest->q.data(), nearest->q.data() + nearest->q.size())},
+          {"position_error_m", nearest->position_error_m},
+          {"orientation_error_deg", nearest->orientation_error_rad / kDegree},
+          {"joint", nearest->joint >= 0 ? nlohmann::json(chain.joint(nearest->joint).name) : nullptr},
+          {"clearance_m", nearest->binding == solver::NoPoseReason::kCollision
+                              ? nlohmann::json(nearest->clearance_m)
+                              : nullptr},
+          {"path_distance_m", nearest->path_distance_m},
+          {"reach_bound_m", nearest->reach_bound_m}};
+    }
     std::cout << out.dump(2) << "\n";
-    return 0;
+    return result.poses.empty() ? kExitNo : kExitOk;
   }
   std::printf("path heading %.2f deg, pitch %.2f deg, roll %.2f deg, offset (%.3f, %.3f) m, mode %s\n",
               args.heading_deg, args.pitch_deg, args.roll_deg, args.offset[0], args.offset[1],
               args.mode.c_str());
   if (result.poses.empty()) {
-    std::printf("no docking pose: %s\n", reason_text(result.reason).c_str());
-    return 0;
+    const std::string why = nearest && nearest->binding != solver::NoPoseReason::kNone
+                                ? nearest_text(chain, *nearest)
+                                : reason_text(result.reason);
+    std::printf("no docking pose: %s\n", why.c_str());
+    return kExitNo;
   }
-  std::printf("%zu docking pose(s):\n", result.poses.size());
+  std::printf("%zu docking %s:\n", result.poses.size(), result.poses.size() == 1 ? "pose" : "poses");
   for (const solver::DockingPose& pose : result.poses) {
     std::printf("  q [rad] =");
-    for (int i = 0; i < pose.q.size(); ++i) std::printf(" %8.4f", pose.q[i]);
-    std::printf("   s = %7.4f m   residual %.1e   clearance %s\n", pose.s_m, pose.residual,
-                std::isfinite(pose.clearance_m) ? (std::to_string(pose.clearance_m) + " m").c_str()
-                                                : "not checked");
+    for (int i = 0; i < pose.q.size(); ++i) std::printf(" %8s", fixed(pose.q[i], 4).c_str());
+    std::printf("   s = %7s m   residual %.1e   clearance %s\n", fixed(pose.s_m, 4).c_str(), pose.residual,
+                std::isfinite(pose.clearance_m) ? (fixed(pose.clearance_m, 4) + " m").c_str() : "not checked");
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace

@@ -1,17 +1,36 @@
 // dockplan: the command-line entry point. One subcommand a file; this file only dispatches.
 
+#include <cctype>
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "command.hpp"
+#include "exit_codes.hpp"
+
+namespace {
+
+// Every flag's help starts with a capital letter, whichever file declared it.
+void capitalise_help(CLI::App* sub) {
+  for (CLI::Option* option : sub->get_options({})) {
+    std::string text = option->get_description();
+    if (!text.empty() && std::islower(static_cast<unsigned char>(text[0])) != 0) {
+      text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(text[0])));
+      option->description(text);
+    }
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dockplan: docking planner for manipulator-aided AUV docking"};
   app.require_subcommand(0, 1);
-  app.footer("Run 'dockplan <command> --help' for a command's options.");
+  app.footer(std::string("Run 'dockplan <command> --help' for a command's options.\n\n") +
+             dockplan::apps::kExitCodesHelp);
 
   std::vector<dockplan::apps::Command> commands{
       dockplan::apps::add_model_command(app),
@@ -32,10 +51,17 @@ int main(int argc, char** argv) {
       dockplan::apps::add_sim_montecarlo_command(app),
   };
 
+  for (CLI::App* sub : app.get_subcommands({})) {
+    sub->footer(dockplan::apps::kExitCodesHelp);
+    capitalise_help(sub);
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is a ParseError too (exit code 0); every real parse error is a usage error, whatever
+    // CLI11's own code for it.
+    return app.exit(e) == 0 ? dockplan::apps::kExitOk : dockplan::apps::kExitUsage;
   }
   for (const auto& command : commands) {
     if (!command.parser->parsed()) continue;
@@ -43,9 +69,9 @@ int main(int argc, char** argv) {
       return command.run();
     } catch (const std::exception& e) {
       std::cerr << "dockplan " << command.parser->get_name() << ": error: " << e.what() << "\n";
-      return 1;
+      return dockplan::apps::kExitError;
     }
   }
-  std::cout << app.help();
-  return 1;
+  std::cerr << app.help();
+  return dockplan::apps::kExitUsage;
 }

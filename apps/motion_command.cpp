@@ -18,6 +18,7 @@
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "dockplan/solver/motion/time_optimal_motion.hpp"
+#include "exit_codes.hpp"
 #include "model_paths.hpp"
 #include "transcription_flags.hpp"
 
@@ -52,6 +53,68 @@ solver::JointVector to_si(const std::vector<double>& values, const solver::Kinem
   }
   return q;
 }
+
+// The solver checks its input in SI under its own names (qf[0], limits.jerk[0]); a person typed
+// flags, in degrees unless --rad, counting joints from 1. These checks come first and speak the
+// flags' words: `--to[1] (slew) = 200°, outside [-150°, 150°]`.
+class FlagChecks {
+ public:
+  FlagChecks(const solver::KinematicChain& chain, bool radians) : chain_(chain), radians_(radians) {}
+
+  // value (SI) of joint i as typed, with its unit; per: "" (position), "/s", "/s²", "/s³".
+  std::string shown(int i, double si, const char* per) const {
+    const bool degrees = !radians_ && !chain_.joint(i).is_prismatic();
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%g%s%s", degrees ? si / kDegree : si,
+                  degrees ? "°" : chain_.joint(i).is_prismatic() ? " m" : " rad", per);
+    return buffer;
+  }
+  std::string label(const char* flag, int i) const {
+    return std::string(flag) + "[" + std::to_string(i + 1) + "] (" + chain_.joint(i).name + ")";
+  }
+  std::string range(int i, double lower, double upper, const char* per) const {
+    return "[" + shown(i, lower, per) + ", " + shown(i, upper, per) + "]";
+  }
+
+  void positions(const solver::JointVector& q, const char* flag) const {
+    for (int i = 0; i < chain_.dof(); ++i) {
+      const solver::JointLimits& l = chain_.joint(i).limits;
+      if (!std::isfinite(q[i])) fail(label(flag, i) + " = " + shown(i, q[i], "") + ": must be finite");
+      if (q[i] < l.lower || q[i] > l.upper) {
+        fail(label(flag, i) + " = " + shown(i, q[i], "") + ", outside " + range(i, l.lower, l.upper, ""));
+      }
+    }
+  }
+  // A moving joint must be within its velocity limit and able to stop within its position limits.
+  void velocities(const solver::JointVector& v, const solver::JointVector& q0) const {
+    for (int i = 0; i < chain_.dof(); ++i) {
+      const solver::JointLimits& l = chain_.joint(i).limits;
+      if (!std::isfinite(v[i])) fail(label("--v0", i) + " = " + shown(i, v[i], "/s") + ": must be finite");
+      if (std::abs(v[i]) > l.velocity) {
+        fail(label("--v0", i) + " = " + shown(i, v[i], "/s") + ", outside " +
+             range(i, -l.velocity, l.velocity, "/s") + " (the velocity limit)");
+      }
+      const double stop = q0[i] + v[i] * std::abs(v[i]) / (2.0 * l.acceleration);
+      if (stop < l.lower || stop > l.upper) {
+        fail(label("--v0", i) + " = " + shown(i, v[i], "/s") + ": braking at " +
+             shown(i, l.acceleration, "/s²") + " from " + label("--from", i) + " = " + shown(i, q0[i], "") +
+             " stops at " + shown(i, stop, "") + ", outside " + range(i, l.lower, l.upper, ""));
+      }
+    }
+  }
+  void jerks(const solver::JointVector& j) const {
+    for (int i = 0; i < chain_.dof(); ++i) {
+      if (!(std::isfinite(j[i]) && j[i] > 0.0)) {
+        fail(label("--jerk", i) + " = " + shown(i, j[i], "/s³") + ": must be finite and > 0");
+      }
+    }
+  }
+
+ private:
+  [[noreturn]] static void fail(const std::string& what) { throw std::invalid_argument(what); }
+  const solver::KinematicChain& chain_;
+  bool radians_;
+};
 
 void write_csv(const std::string& path, const solver::KinematicChain& chain,
                const solver::JointTrajectory& trajectory, double period) {
@@ -98,14 +161,30 @@ nlohmann::json limits_json(const solver::LimitCheck& check) {
 
 int run(const MotionArgs& args) {
   const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  const FlagChecks checks(chain, args.radians);
   solver::MotionInput input;
   input.q0 = to_si(args.from, chain, args.radians, "--from");
+  checks.positions(input.q0, "--from");
   input.qf = to_si(args.to, chain, args.radians, "--to");
-  if (!args.v0.empty()) input.v0 = to_si(args.v0, chain, args.radians, "--v0");
-  if (!(args.sample_period_s > 0.0)) throw std::invalid_argument("--period must be > 0 s");
+  checks.positions(input.qf, "--to");
+  if (!args.v0.empty()) {
+    input.v0 = to_si(args.v0, chain, args.radians, "--v0");
+    checks.velocities(input.v0, input.q0);
+  }
+  if (!(args.sample_period_s > 0.0)) {
+    throw std::invalid_argument("--period = " + std::to_string(args.sample_period_s) + ": must be > 0 s");
+  }
 
   solver::MotionLimits limits = solver::MotionLimits::FromChain(chain);
-  if (!args.jerk.empty()) limits.jerk = to_si(args.jerk, chain, args.radians, "--jerk");
+  if (!args.jerk.empty()) {
+    limits.jerk = to_si(args.jerk, chain, args.radians, "--jerk");
+    checks.jerks(limits.jerk);
+    if (args.transcription.formulation != "condensed") {
+      throw std::invalid_argument("--jerk needs --formulation condensed (jerk limits are transcribed "
+                                  "only there); drop --formulation " + args.transcription.formulation +
+                                  " or --jerk");
+    }
+  }
   solver::SynchronizedProfile profile;
   std::string message;
   if (solver::synchronized_profile(limits, input, &profile, &message) != solver::MotionResult::kOk) {
@@ -155,7 +234,7 @@ int run(const MotionArgs& args) {
     if (!output.message.empty()) std::printf("note: %s\n", output.message.c_str());
     if (!args.csv.empty()) std::printf("trajectory: %s\n", args.csv.c_str());
   }
-  return result == solver::MotionResult::kOk && limits_ok ? 0 : 2;
+  return result == solver::MotionResult::kOk && limits_ok ? kExitOk : kExitNo;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // a bare Fast DDS round trip (a service that copies one precomputed reply: same payload, no
 // lookup), interleaved in blocks with the plan round trips so both see the same machine.
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -13,6 +14,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -24,6 +27,7 @@
 
 #include "command.hpp"
 #include "dds_options.hpp"
+#include "exit_codes.hpp"
 #include "latency_stats.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
@@ -40,7 +44,7 @@ struct BenchArgs {
   int warmup = 200;
   bool json = false;
   bool start_service = false;
-  bool baseline = true;
+  bool no_baseline = false;
   std::string analysis;
   std::string model;
   std::string study;
@@ -49,18 +53,29 @@ struct BenchArgs {
   DdsFlags dds;
 };
 
-/// A `dockplan serve` child; stopped with SIGTERM (then SIGKILL after 10 s) when destroyed.
+/// A `dockplan serve` child; stopped with SIGTERM (then SIGKILL after 10 s) when destroyed. Its
+/// stderr is ours, or a log file when `log` is not empty (so two services' progress never mix).
 class ServiceProcess {
  public:
-  explicit ServiceProcess(const std::vector<std::string>& args) {
+  explicit ServiceProcess(const std::vector<std::string>& args, std::filesystem::path log = {})
+      : log_(std::move(log)) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) {
-      throw std::runtime_error("could not start `dockplan serve`");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (!log_.empty()) {
+      posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     }
+    const int error = posix_spawn(&pid_, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (error != 0) throw std::runtime_error("could not start `dockplan serve`");
   }
   ~ServiceProcess() {
+    if (!log_.empty()) {
+      std::error_code ignored;
+      std::filesystem::remove(log_, ignored);
+    }
     if (pid_ <= 0) return;
     kill(pid_, SIGTERM);
     for (int k = 0; k < 1000; ++k) {
@@ -73,8 +88,18 @@ class ServiceProcess {
   ServiceProcess(const ServiceProcess&) = delete;
   ServiceProcess& operator=(const ServiceProcess&) = delete;
   bool running() const { return waitpid(pid_, nullptr, WNOHANG) == 0; }
+  /// The last line the child wrote to its log (empty without a log).
+  std::string last_log_line() const {
+    std::ifstream in(log_);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      if (!line.empty()) last = line;
+    }
+    return last;
+  }
 
  private:
+  std::filesystem::path log_;
   pid_t pid_ = -1;
 };
 
@@ -100,19 +125,21 @@ struct Target {
   std::vector<double> round_trips_us;
 };
 
-Target connect(transport::ParticipantOptions options, int domain, const ServiceProcess* process,
-               double wait_s) {
+// Nothing when no plan service matched within wait_s.
+std::optional<Target> connect(transport::ParticipantOptions options, int domain, const ServiceProcess* process,
+                              double wait_s) {
   options.domain_id = domain;
   Target target;
   target.participant = std::make_unique<transport::Participant>(options, "dockplan plan-bench");
   target.client = std::make_unique<transport::PlanClient>(*target.participant);
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   while (!target.client->wait_for_service(std::chrono::milliseconds(100))) {
-    if (process && !process->running()) throw std::runtime_error("the `dockplan serve` it started exited");
-    if (Clock::now() > deadline) {
-      throw std::runtime_error("no plan service on domain " + std::to_string(domain) + " within " +
-                               std::to_string(wait_s) + " s");
+    if (process && !process->running()) {
+      const std::string last = process->last_log_line();
+      throw std::runtime_error("the `dockplan serve` it started on domain " + std::to_string(domain) + " exited" +
+                               (last.empty() ? std::string() : ": " + last));
     }
+    if (Clock::now() > deadline) return std::nullopt;
   }
   return target;
 }
@@ -154,16 +181,32 @@ int bench(const BenchArgs& args) {
   if (args.start_service && !args.dds.profile_file.empty()) {
     throw std::invalid_argument("--start-service runs on the loopback profile: drop --dds-profile");
   }
-  const bool with_baseline = args.start_service && args.baseline;
+  const bool with_baseline = args.start_service && !args.no_baseline;
   if (with_baseline && args.dds.domain + 1 > 232) throw std::invalid_argument("--domain: the baseline needs domain + 1 <= 232");
+  // One service at a time: the plan service (its progress on our stderr) is up before the
+  // baseline starts, and the baseline's progress goes to a log file, shown only if it fails.
   std::unique_ptr<ServiceProcess> plan_process, bare_process;
-  if (args.start_service) {
-    plan_process = std::make_unique<ServiceProcess>(serve_args(args, args.dds.domain, false));
-    if (with_baseline) bare_process = std::make_unique<ServiceProcess>(serve_args(args, args.dds.domain + 1, true));
+  if (args.start_service) plan_process = std::make_unique<ServiceProcess>(serve_args(args, args.dds.domain, false));
+  const double wait_s = args.start_service ? 600.0 : std::min(args.timeout_s * 5.0, 30.0);
+  std::optional<Target> found = connect(options, args.dds.domain, plan_process.get(), wait_s);
+  if (!found) {
+    std::fprintf(stderr,
+                 "dockplan plan-bench: no plan service answered within %.1f s on %s. Is `dockplan serve` "
+                 "running with the same --domain and --transport/--dds-profile? (--start-service starts one)\n",
+                 wait_s, args.dds.describe().c_str());
+    return kExitUsage;
   }
-  Target plan = connect(options, args.dds.domain, plan_process.get(), args.start_service ? 600.0 : 5.0);
+  Target plan = std::move(*found);
   std::optional<Target> bare;
-  if (with_baseline) bare = connect(options, args.dds.domain + 1, bare_process.get(), 600.0);
+  if (with_baseline) {
+    const auto log = std::filesystem::temp_directory_path() /
+                     ("dockplan-plan-bench-baseline-" + std::to_string(::getpid()) + ".log");
+    bare_process = std::make_unique<ServiceProcess>(serve_args(args, args.dds.domain + 1, true), log);
+    std::fprintf(stderr, "dockplan plan-bench: plan service ready; starting the bare baseline service on domain %d\n",
+                 args.dds.domain + 1);
+    bare = connect(options, args.dds.domain + 1, bare_process.get(), 600.0);
+    if (!bare) throw std::runtime_error("the baseline service it started did not answer within 600 s");
+  }
 
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(args.timeout_s));
   int failures = 0;
@@ -186,21 +229,18 @@ int bench(const BenchArgs& args) {
     out["transport"] = args.dds.profile_file.empty() ? args.dds.transport : "profile";
     out["failed_requests"] = failures;
     out["bare_fastdds"] = bare_stats ? stats_json(*bare_stats) : nlohmann::json(nullptr);
-    out["peer_figure"] = {{"p50_us", 124}, {"p99_us", 201},
-                          {"what", "bare Fast DDS 2.9 request->reply, two processes, loopback"}};
-    out["targets"] = {{"p50_us", 250}, {"p99_us", 1000}};
     std::cout << out.dump(2) << "\n";
   } else {
-    std::printf("plan round trip over %s, %zu requests (%d failed): p50 %.1f us  p99 %.1f us  max %.1f us  mean %.1f us\n",
-                args.dds.describe().c_str(), plan.round_trips_us.size(), failures, plan_stats.p50_us,
+    std::printf("plan round trip over %s, %zu %s (%d failed): p50 %.1f us  p99 %.1f us  max %.1f us  mean %.1f us\n",
+                args.dds.describe().c_str(), plan.round_trips_us.size(),
+                plan.round_trips_us.size() == 1 ? "request" : "requests", failures, plan_stats.p50_us,
                 plan_stats.p99_us, plan_stats.max_us, plan_stats.mean_us);
     if (bare_stats) {
       std::printf("bare Fast DDS round trip (same payload, no lookup), same run: p50 %.1f us  p99 %.1f us  max %.1f us\n",
                   bare_stats->p50_us, bare_stats->p99_us, bare_stats->max_us);
     }
-    std::printf("peer figure measured at the project's start: bare request->reply p50 124 us, p99 201 us; target: plan p50 <= 250 us, p99 <= 1000 us\n");
   }
-  return failures == 0 ? 0 : 1;
+  return failures == 0 ? kExitOk : kExitError;
 }
 
 }  // namespace
@@ -214,7 +254,7 @@ Command add_plan_bench_command(CLI::App& app) {
   sub->add_flag("--json", args->json, "print JSON (p50_us, p99_us, max_us, requests, transport)");
   sub->add_flag("--start-service", args->start_service,
                 "start `dockplan serve` children on loopback (plan service on --domain, bare baseline on --domain + 1)");
-  sub->add_flag("!--no-baseline", args->baseline, "with --start-service: skip the bare Fast DDS baseline");
+  sub->add_flag("--no-baseline", args->no_baseline, "with --start-service: skip the bare Fast DDS baseline");
   sub->add_option("--analysis", args->analysis, "with --start-service: the analysis.json to serve");
   sub->add_option("--model", args->model, "with --start-service: the model to serve");
   sub->add_option("--study", args->study, "with --start-service: the study to analyse");

@@ -13,6 +13,7 @@
 
 #include "command.hpp"
 #include "dds_options.hpp"
+#include "exit_codes.hpp"
 #include "dockplan/planner/plan_lookup.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
@@ -21,6 +22,12 @@ namespace dockplan::apps {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string format_deg(double value) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%g°", value);
+  return buffer;
+}
 
 struct PlanArgs {
   double heading_deg = 0.0;
@@ -119,6 +126,20 @@ int plan(const PlanArgs& args) {
   if (args.nominal != "inscribed" && args.nominal != "mec") {
     throw std::invalid_argument("--nominal = '" + args.nominal + "': must be inscribed or mec");
   }
+  // The request's own checks speak radians; the flags are in degrees, so check them here first.
+  if (!std::isfinite(args.heading_deg) || std::abs(args.heading_deg) > 360.0) {
+    throw std::invalid_argument("--heading = " + format_deg(args.heading_deg) + ", outside [-360°, 360°]");
+  }
+  if (!std::isfinite(args.pitch_deg) || !(std::abs(args.pitch_deg) < 90.0)) {
+    throw std::invalid_argument("--pitch = " + format_deg(args.pitch_deg) +
+                                ", outside (-90°, 90°): a path must not be vertical");
+  }
+  for (std::size_t k = 0; k < args.offset_m.size(); ++k) {
+    if (!std::isfinite(args.offset_m[k])) {
+      throw std::invalid_argument("--offset[" + std::to_string(k + 1) + "] (" + (k == 0 ? "u" : "v") +
+                                  ") = " + std::to_string(args.offset_m[k]) + ": must be finite, m");
+    }
+  }
   planner::PlanQuery query;
   query.heading_rad = args.heading_deg * kDeg;
   query.pitch_rad = args.pitch_deg * kDeg;
@@ -138,14 +159,14 @@ int plan(const PlanArgs& args) {
                  "on %s. A direction outside the study is analysed on demand, which can take longer "
                  "(the service logs how long); ask again, or with a longer --timeout.\n",
                  args.timeout_s, args.dds.describe().c_str());
-    return 2;
+    return kExitUsage;
   }
   if (result.call != transport::CallStatus::kOk) {
     std::fprintf(stderr,
                  "dockplan plan: no plan service answered within %.1f s on %s (%s). Is `dockplan "
                  "serve` running with the same --domain and --transport/--dds-profile?\n",
                  args.timeout_s, args.dds.describe().c_str(), transport::to_string(result.call));
-    return 2;
+    return kExitUsage;
   }
   if (args.json) {
     std::cout << answer_json(result.answer).dump(2) << "\n";
@@ -153,9 +174,9 @@ int plan(const PlanArgs& args) {
     print_text(result.answer);
   }
   switch (result.answer.status) {
-    case planner::PlanStatus::kOk: return 0;
-    case planner::PlanStatus::kNoGuaranteedRegion: return 4;
-    default: return 3;
+    case planner::PlanStatus::kOk: return kExitOk;
+    case planner::PlanStatus::kNoGuaranteedRegion: return kExitNoRegion;
+    default: return kExitNo;
   }
 }
 
@@ -174,7 +195,6 @@ Command add_plan_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print JSON");
   add_dds_flags(sub, &args->dds);
-  sub->footer("Exit codes: 0 plan ok, 2 no service answered, 3 error reply, 4 no guaranteed region.");
   return {sub, [args]() { return plan(*args); }};
 }
 

@@ -194,9 +194,9 @@ int serve(const ServeArgs& args) {
   controller.reset();
   server.reset();
   fixed.reset();
-  std::fprintf(stderr, "dockplan serve: %s: stopped after %llu requests\n",
+  std::fprintf(stderr, "dockplan serve: %s: stopped after %llu %s\n",
                signal_number == SIGINT ? "SIGINT" : "SIGTERM",
-               static_cast<unsigned long long>(served));
+               static_cast<unsigned long long>(served), served == 1 ? "request" : "requests");
   return 0;
 }
 

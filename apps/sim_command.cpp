@@ -77,7 +77,7 @@ Command add_sim_command(CLI::App& app) {
   sub->add_option("scenario", args->scenario, "scenario YAML (models/scenarios/)")->required();
   sub->add_option("--out", args->out, "output folder: log.csv, summary.json, tracking.svg")->capture_default_str();
   sub->add_flag("--json", args->json, "print summary.json on stdout");
-  sub->add_option("--realtime", args->realtime, "on: keep wall time (HITL); off: as fast as DDS allows")
+  sub->add_option("--realtime", args->realtime, "Clock: on keeps wall time (HITL), off runs as fast as DDS allows")
       ->capture_default_str();
   sub->add_option("--model", args->model, "URDF when the scenario names none")->capture_default_str();
   sub->add_option("--study", args->study, "study when the scenario names none")->capture_default_str();

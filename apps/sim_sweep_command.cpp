@@ -63,6 +63,7 @@ double number(const std::filesystem::path& file, const YAML::Node& node, const s
 }
 
 Sweep load_sweep(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) throw std::invalid_argument(file.string() + ": no such file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());

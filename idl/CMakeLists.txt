@@ -45,15 +45,19 @@ foreach(type ${idl_types})
   string(REPLACE "/" "_" work_name ${type})
   # fastddsgen also writes every included type next to the one asked for: generate into a private
   # folder, then copy only this type's four files, so parallel generations never write one file.
+  # Its preprocessed copies (<Type>.idl.cc, one per included file too) go to /tmp under fixed names
+  # unless -t names another folder: a private one, or two generations at once (make -j, or another
+  # build on the machine) read each other's half-written files.
   set(work_dir ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${work_name})
+  set(tmp_dir ${work_dir}/tmp)
   set(out_dir ${idl_generated_dir}/${type_dir})
   set(outputs
     ${out_dir}/${type_name}.h ${out_dir}/${type_name}.cxx
     ${out_dir}/${type_name}PubSubTypes.h ${out_dir}/${type_name}PubSubTypes.cxx)
   add_custom_command(
     OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${work_dir} ${out_dir}
-    COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${work_dir}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${work_dir} ${tmp_dir} ${out_dir}
+    COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -t ${tmp_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${work_dir}
             ${CMAKE_CURRENT_SOURCE_DIR}/${type}.idl
     COMMAND ${CMAKE_COMMAND} -E copy
             ${work_dir}/${type_name}.h ${work_dir}/${type_name}.cxx

@@ -23,7 +23,7 @@ class YamlFields {
   /// Parses a file; throws ConfigError for a missing file or malformed YAML.
   static YAML::Node load_file(const std::filesystem::path& path) {
     std::ifstream in(path);
-    if (!in) throw ConfigError(path.string() + ": cannot open file");
+    if (!std::filesystem::is_regular_file(path) || !in) throw ConfigError(path.string() + ": no such file");
     std::stringstream text;
     text << in.rdbuf();
     try {

@@ -2,7 +2,7 @@
 # the docking tests, on the reference arm. Acceleration-aware: the metric holds on an arm with
 # finite joint accelerations (2 rad/s² here), which the controller's lateral-speed check needs.
 # v_th is below the quick study's 0.15 m/s because with real accelerations the largest m of
-# 180°/0° is about 0.15 m/s (docs/design.md "Dockability metric").
+# 180°/0° is about 0.15 m/s (docs/design.md "Words", the dockability metric).
 name: docking
 directions:
   heading_deg: [180, 210]

@@ -33,7 +33,7 @@ std::string read_bytes(const std::filesystem::path& path) {
 }  // namespace
 
 ModelFiles find_model_files(const std::filesystem::path& urdf) {
-  if (!std::filesystem::is_regular_file(urdf)) throw std::runtime_error(urdf.string() + ": no such URDF file");
+  if (!std::filesystem::is_regular_file(urdf)) throw std::runtime_error(urdf.string() + ": no such file");
   ModelFiles files;
   files.urdf = urdf;
   if (auto limits = solver::find_joint_limits_yaml(urdf)) files.joint_limits = *limits;

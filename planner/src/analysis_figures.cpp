@@ -125,11 +125,12 @@ void draw_legend(std::ostringstream& svg, double x, double y, double width, doub
   const double xt = x + width * std::min(1.0, v_th / top);
   svg << "<line x1=\"" << fmt("%.2f", xt) << "\" y1=\"" << y - 3 << "\" x2=\"" << fmt("%.2f", xt) << "\" y2=\""
       << y + h + 3 << "\" stroke=\"#000\" stroke-width=\"2\"/>\n";
-  svg << "<text x=\"" << x << "\" y=\"" << y + h + 14 << "\">0</text>\n";
+  svg << "<text x=\"" << x - 6 << "\" y=\"" << y + h - 2 << "\" text-anchor=\"end\">m(P)</text>\n";
+  svg << "<text x=\"" << x << "\" y=\"" << y + h + 14 << "\">0 m/s</text>\n";
   svg << "<text x=\"" << x + width << "\" y=\"" << y + h + 14 << "\" text-anchor=\"end\">"
       << fmt("%.3g", top) << " m/s</text>\n";
   svg << "<text x=\"" << fmt("%.2f", xt) << "\" y=\"" << y - 6 << "\" text-anchor=\"middle\">v_th "
-      << fmt("%.3g", v_th) << "</text>\n";
+      << fmt("%.3g", v_th) << " m/s</text>\n";
   svg << "<rect x=\"" << x + width + 80 << "\" y=\"" << y << "\" width=\"" << h << "\" height=\"" << h
       << "\" fill=\"" << kNoPose << "\" stroke=\"#333\"/>\n";
   svg << "<text x=\"" << x + width + 80 + h + 5 << "\" y=\"" << y + h - 2 << "\">no docking pose</text>\n";
@@ -152,6 +153,20 @@ std::vector<double> unique_sorted(const Analysis& analysis, bool heading) {
   return {values.begin(), values.end()};
 }
 
+// Ticks and labels in metres along a panel's bottom (u) and left (v) edges at -extent, 0, extent.
+void draw_panel_axes(std::ostringstream& svg, const Panel& p, const PathGrid& grid) {
+  for (const double t : {-grid.extent_m, 0.0, grid.extent_m}) {
+    const double idx = (t + grid.extent_m) / grid.step_m + 0.5;
+    const std::string label = fmt("%g", t);
+    svg << "<path d=\"M" << fmt("%.2f", p.x(idx)) << " " << fmt("%.2f", p.y0 + p.size) << "v4M"
+        << fmt("%.2f", p.x0) << " " << fmt("%.2f", p.y(idx)) << "h-4\" stroke=\"#333\"/>\n";
+    svg << "<text x=\"" << fmt("%.2f", p.x(idx)) << "\" y=\"" << fmt("%.2f", p.y0 + p.size + 14)
+        << "\" font-size=\"10\" text-anchor=\"middle\">" << label << "</text>\n";
+    svg << "<text x=\"" << fmt("%.2f", p.x0 - 6) << "\" y=\"" << fmt("%.2f", p.y(idx) + 3.5)
+        << "\" font-size=\"10\" text-anchor=\"end\">" << label << "</text>\n";
+  }
+}
+
 void draw_circle(std::ostringstream& svg, const Panel& p, const Analysis& a, const OptimalPath& o,
                  const char* colour, const char* dash) {
   const auto& grid = a.study.grid;
@@ -171,35 +186,38 @@ std::string dockability_svg(const Analysis& analysis) {
   const auto headings = unique_sorted(analysis, true);
   const auto pitches = unique_sorted(analysis, false);
   const int columns = static_cast<int>(headings.size()), rows = static_cast<int>(pitches.size());
-  const double panel = 160.0, gap = 14.0, left = 70.0, topm = 60.0;
-  const double width = left + columns * (panel + gap) + 20.0;
-  const double height = topm + rows * (panel + gap) + 80.0;
+  // Gaps leave room for each panel's tick labels (left and below).
+  const double panel = 160.0, gap_x = 40.0, gap_y = 34.0, left = 110.0, topm = 76.0;
+  const double width = left + columns * (panel + gap_x) + 20.0;
+  const double height = topm + rows * (panel + gap_y) + 80.0;
   const double top = metric_scale(analysis);
   std::ostringstream svg;
-  svg << header(std::max(width, 820.0), height);
-  svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Dockability m(P) of " << xml_text(analysis.model_name)
-      << ", study " << xml_text(analysis.study.name) << ": headings across, pitches bottom to top; in each panel u right, v up, &#177;"
-      << fmt("%g", analysis.study.grid.extent_m) << " m</text>\n";
+  svg << header(std::max(width, 840.0), height);
+  svg << "<text x=\"20\" y=\"22\" font-size=\"15\">Dockability m(P): " << xml_text(analysis.model_name)
+      << ", study " << xml_text(analysis.study.name) << "</text>\n";
+  svg << "<text x=\"20\" y=\"40\">A panel per approach direction (heading across, pitch up); in each, the "
+         "path offsets u (m) to the right and v (m) up</text>\n";
   for (int c = 0; c < columns; ++c) {
-    svg << "<text x=\"" << left + c * (panel + gap) + panel / 2 << "\" y=\"" << topm - 8
+    svg << "<text x=\"" << left + c * (panel + gap_x) + panel / 2 << "\" y=\"" << topm - 8
         << "\" text-anchor=\"middle\">heading " << fmt("%g", headings[static_cast<std::size_t>(c)]) << "&#176;</text>\n";
   }
   // Highest pitch on top.
-  auto row_y = [&](int r) { return topm + (rows - 1 - r) * (panel + gap); };
+  auto row_y = [&](int r) { return topm + (rows - 1 - r) * (panel + gap_y); };
   for (int r = 0; r < rows; ++r) {
-    svg << "<text x=\"" << left - 8 << "\" y=\"" << row_y(r) + panel / 2 << "\" text-anchor=\"end\">pitch "
+    svg << "<text x=\"" << left - 34 << "\" y=\"" << row_y(r) + panel / 2 << "\" text-anchor=\"end\">pitch "
         << fmt("%g", pitches[static_cast<std::size_t>(r)]) << "&#176;</text>\n";
   }
   for (const auto& d : analysis.directions) {
     const int c = static_cast<int>(std::find(headings.begin(), headings.end(), d.direction.heading_deg) - headings.begin());
     const int r = static_cast<int>(std::find(pitches.begin(), pitches.end(), d.direction.pitch_deg) - pitches.begin());
-    const Panel p{left + c * (panel + gap), row_y(r), panel, analysis.study.grid.n};
+    const Panel p{left + c * (panel + gap_x), row_y(r), panel, analysis.study.grid.n};
     draw_map(svg, d, p, top);
     draw_contour(svg, d, p, 1.2);
     svg << "<rect x=\"" << p.x0 << "\" y=\"" << p.y0 << "\" width=\"" << panel << "\" height=\"" << panel
         << "\" fill=\"none\" stroke=\"#333\"/>\n";
+    draw_panel_axes(svg, p, analysis.study.grid);
   }
-  draw_legend(svg, left, height - 50.0, 240.0, top, analysis.study.v_th_mps);
+  draw_legend(svg, 60.0, height - 40.0, 240.0, top, analysis.study.v_th_mps);
   svg << "</svg>\n";
   return svg.str();
 }

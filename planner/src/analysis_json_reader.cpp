@@ -3,8 +3,10 @@
 // the field ("directions[2].poses[17]: ...").
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -270,7 +272,8 @@ class Reader {
     try {
       root = json::parse(in);
     } catch (const json::exception& e) {
-      fail("json", e.what());
+      throw AnalysisFileError(origin_ + ": " + not_json(e.what()) + "; expected an analysis.json (format " +
+                              kAnalysisFormat + ") as `dockplan analyze` writes it");
     }
     const auto format = get<std::string>(root, "format", "");
     if (format != kAnalysisFormat) fail("format", "'" + format + "' is not " + kAnalysisFormat);
@@ -301,6 +304,18 @@ class Reader {
  private:
   static std::string type_of(const json& value) { return value.type_name(); }
 
+  // nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 1: syntax error
+  // while parsing value - invalid literal; last read: 'n'" as "not JSON: invalid literal at line
+  // 1, column 1".
+  static std::string not_json(const std::string& what) {
+    std::smatch where;
+    if (!std::regex_search(what, where, std::regex(R"(line (\d+), column (\d+))"))) return "not JSON";
+    std::smatch why;
+    const std::string reason =
+        std::regex_search(what, why, std::regex(R"( - ([^;]+))")) ? why[1].str() : std::string("syntax error");
+    return "not JSON: " + reason + " at line " + where[1].str() + ", column " + where[2].str();
+  }
+
   std::string origin_;
 };
 
@@ -310,7 +325,7 @@ Analysis read_analysis_json(std::istream& in, const std::string& origin) { retur
 
 Analysis read_analysis_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw AnalysisFileError(path.string() + ": cannot be opened");
+  if (!std::filesystem::is_regular_file(path) || !in) throw AnalysisFileError(path.string() + ": no such file");
   return read_analysis_json(in, path.string());
 }
 

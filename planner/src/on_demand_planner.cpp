@@ -171,9 +171,11 @@ std::optional<PlanAnswer> OnDemandPlanner::answer(const PlanQuery& query, Done d
   const auto busy = [&](const char* why) {
     ++s.counters.busy;
     answer.status = PlanStatus::kBusy;
-    answer.message = asked + format(": within the on-demand bound of %.3f deg, but %s (%zu directions "
-                                    "pending, %zu queries waiting); ask again later",
-                                    options_.bound_rad / kDeg, why, s.pending.size(), s.waiting);
+    answer.message = asked + format(": within the on-demand bound of %.3f deg, but %s (%zu %s "
+                                    "pending, %zu %s waiting); ask again later",
+                                    options_.bound_rad / kDeg, why, s.pending.size(),
+                                    s.pending.size() == 1 ? "direction" : "directions", s.waiting,
+                                    s.waiting == 1 ? "query" : "queries");
     return answer;
   };
   if (s.waiting >= static_cast<std::size_t>(options_.max_waiting_queries)) {
@@ -261,8 +263,10 @@ void OnDemandPlanner::run() {
 
     if (solved) {
       const DirectionAnalysis& d = solved->analysis.directions.front();
-      log(format("on-demand solve of %s: done in %.3f s, %d feasible and %d guaranteed paths; %zu queries answered",
-                 name.c_str(), seconds, d.feasible.count, d.guaranteed.count, waiters.size()));
+      log(format("on-demand solve of %s: done in %.3f s, %d feasible and %d guaranteed %s; %zu %s answered",
+                 name.c_str(), seconds, d.feasible.count, d.guaranteed.count,
+                 d.guaranteed.count == 1 ? "path" : "paths", waiters.size(),
+                 waiters.size() == 1 ? "query" : "queries"));
     } else {
       log("on-demand solve of " + name + ": failed: " + error);
     }

@@ -1,6 +1,7 @@
 #include "dockplan/planner/study.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -223,7 +224,7 @@ Study parse_study(const std::string& yaml_text, const std::string& origin) {
 
 Study load_study(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw StudyError(path.string() + ": cannot open study file");
+  if (!std::filesystem::is_regular_file(path) || !in) throw StudyError(path.string() + ": no such file");
   std::ostringstream text;
   text << in.rdbuf();
   Study study = parse_study(text.str(), path.string());

@@ -16,6 +16,22 @@ function(dockplan_cli_test name)
   endif()
 endfunction()
 
+# dockplan_cli_exit(name CODE n ARGS ... [PASS re] [FAIL re]): the command exits with exactly n.
+function(dockplan_cli_exit name)
+  cmake_parse_arguments(ARG "" "CODE;PASS;FAIL" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" joined "${ARG_ARGS}")
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:dockplan> -DCODE=${ARG_CODE} -DARGS=${joined}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_code.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+  if(ARG_PASS)
+    set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${ARG_PASS}")
+  endif()
+  if(ARG_FAIL)
+    set_tests_properties(cli.${name} PROPERTIES FAIL_REGULAR_EXPRESSION "${ARG_FAIL}")
+  endif()
+endfunction()
+
 dockplan_cli_test(usage WILL_FAIL ARGS)
 dockplan_cli_test(model_json ARGS model ${models}/reference_5dof.urdf --json
   PASS "\"name\": \"wrist_roll\"")
@@ -24,6 +40,75 @@ dockplan_cli_test(model_reach ARGS model ${models}/reference_5dof.urdf
 dockplan_cli_test(model_missing_file WILL_FAIL ARGS model ${models}/missing.urdf)
 dockplan_cli_test(model_missing_file_message ARGS model ${models}/missing.urdf
   PASS "missing.urdf: no such file")
+# Every missing input file is worded the same way: "<path>: no such file".
+dockplan_cli_test(analyze_missing_study ARGS analyze --study ${models}/studies/missing.yaml --out missing-out
+  PASS "missing.yaml: no such file" FAIL "cannot open")
+dockplan_cli_test(analyze_missing_model ARGS analyze --model ${models}/missing.urdf --out missing-out
+  PASS "missing.urdf: no such file" FAIL "URDF file")
+dockplan_cli_test(serve_missing_analysis ARGS serve --analysis ${models}/missing.json
+  PASS "missing.json: no such file" FAIL "cannot be opened")
+dockplan_cli_test(sim_sweep_missing_file ARGS sim-sweep ${models}/sweeps/missing.yaml
+  PASS "missing.yaml: no such file" FAIL "cannot read")
+dockplan_cli_test(sim_missing_scenario ARGS sim ${models}/scenarios/missing.yaml
+  PASS "missing.yaml: no such file" FAIL "cannot open")
+
+# A URDF cut short names the line and the element, not only TinyXML's "Error reading Attributes.".
+file(READ ${models}/reference_5dof.urdf reference_urdf LIMIT 4230)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/truncated.urdf "${reference_urdf}")
+dockplan_cli_exit(model_truncated_urdf CODE 1 ARGS model ${CMAKE_CURRENT_BINARY_DIR}/truncated.urdf
+  PASS "truncated.urdf: malformed URDF: line [0-9]+, <[a-z_]+>: ")
+
+# Errors in the flag's own name and unit (degrees unless --rad), joints counted from 1.
+set(zero 0 0 0 0 0)
+dockplan_cli_exit(motion_to_outside_limits CODE 1 ARGS motion --from ${zero} --to 200 0 0 0 0
+  PASS "--to\\[1\\] \\(slew\\) = 200°, outside \\[-150°, 150°\\]")
+dockplan_cli_exit(motion_from_outside_limits_rad CODE 1 ARGS motion --rad --from 0 2 0 0 0 --to ${zero}
+  PASS "--from\\[2\\] \\(shoulder\\) = 2 rad, outside \\[-1.745 rad, 1.745 rad\\]")
+dockplan_cli_exit(motion_v0_beyond_velocity CODE 1 ARGS motion --from ${zero} --to 10 0 0 0 0 --v0 100 0 0 0 0
+  PASS "--v0\\[1\\] \\(slew\\) = 100°/s, outside \\[-45.8366°/s, 45.8366°/s\\]")
+dockplan_cli_exit(motion_v0_cannot_brake CODE 1 ARGS motion --from 140 0 0 0 0 --to ${zero} --v0 45 0 0 0 0
+  PASS "--v0\\[1\\] \\(slew\\) = 45°/s: braking at 114.592°/s² from --from\\[1\\] = 140° stops at")
+dockplan_cli_exit(motion_jerk_not_positive CODE 1 ARGS motion --from ${zero} --to 10 0 0 0 0 --jerk 1000 0 1000 1000 1000
+  PASS "--jerk\\[2\\] \\(shoulder\\) = 0°/s³: must be finite and > 0")
+dockplan_cli_exit(motion_jerk_full_state CODE 1
+  ARGS motion --from ${zero} --to 10 0 0 0 0 --jerk 1000 1000 1000 1000 1000 --formulation full-state
+  PASS "--jerk needs --formulation condensed" FAIL "kCondensed")
+dockplan_cli_exit(plan_pitch_outside CODE 1 ARGS plan --heading 180 --pitch 95
+  PASS "--pitch = 95°, outside \\(-90°, 90°\\)" FAIL "pitch_rad")
+dockplan_cli_exit(command_pitch_outside CODE 1 ARGS command start --heading 180 --pitch 95
+  PASS "--pitch = 95°, outside \\(-90°, 90°\\)")
+
+# Not an analysis.json: said in words, not as the JSON library's exception.
+dockplan_cli_exit(serve_analysis_not_json CODE 1 ARGS serve --analysis ${models}/studies/quick.yaml
+  PASS "quick.yaml: not JSON: .* at line 1, column [0-9]+; expected an analysis.json" FAIL "json.exception")
+
+# No pose: which constraint bound the nearest attempt; exit code 3 (answered no).
+dockplan_cli_exit(ik_not_found_says_why CODE 3 ARGS ik --heading 180 --pitch 0 --offset 0.9 0.9
+  PASS "no docking pose: (out of reach|joint limits|collision): no seed converged; the nearest attempt stops [0-9.]+ m from the path")
+dockplan_cli_exit(ik_no_pose_exit_code CODE 3 ARGS ik --heading 180 --pitch 0 --offset 3 0)
+dockplan_cli_test(ik_no_negative_zero ARGS ik --heading 180 --pitch 0 --offset 0 0.1
+  PASS "1 docking pose:" FAIL "-0\\.0000")
+
+# Usage errors exit 2 whatever CLI11's own code for them (105, 106, 109, 114).
+dockplan_cli_exit(usage_no_command CODE 2 ARGS)
+dockplan_cli_exit(usage_unknown_flag CODE 2 ARGS ik --heading 180 --pitch 0 --offset 0 0 --bogus)
+dockplan_cli_exit(usage_missing_required CODE 2 ARGS ik --heading 180)
+dockplan_cli_exit(usage_not_a_number CODE 2 ARGS ik --heading north --pitch 0 --offset 0 0)
+dockplan_cli_exit(usage_not_a_choice CODE 2 ARGS ik --heading 180 --pitch 0 --offset 0 0 --mode sideways)
+dockplan_cli_exit(usage_wrong_count CODE 2 ARGS ik --heading 180 --pitch 0 --offset 0)
+dockplan_cli_exit(usage_extra_argument CODE 2 ARGS model ${models}/reference_5dof.urdf extra)
+dockplan_cli_exit(help_exits_0 CODE 0 ARGS plan --help)
+
+# Every subcommand's help documents the same exit codes; help text starts with a capital letter
+# and shows no CLI11 default of a flag.
+foreach(sub model ik ik-bench analyze motion motion-bench serve plan plan-bench command servo-bench
+            vehicle bridge sim sim-sweep sim-montecarlo)
+  dockplan_cli_test(help_exit_codes_${sub} ARGS ${sub} --help
+    PASS "Exit codes \\(the same for every dockplan command\\):.*2  usage:.*3  answered no"
+    FAIL "\\{false\\}|\\{true\\}|\n  -[-a-z, ]+[A-Z]*[ A-Z:]*  +[a-z]")
+endforeach()
+dockplan_cli_test(help_capitalised ARGS plan --help PASS "Approach heading, deg")
+
 dockplan_cli_test(ik_stretched_arm ARGS ik --heading 180 --pitch 0 --offset 0 0.1 --json
   PASS "\"clearance_m\": 0\\.(4|39999)")
 dockplan_cli_test(ik_out_of_reach ARGS ik --heading 180 --pitch 0 --offset 3 0 --json

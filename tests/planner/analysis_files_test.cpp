@@ -113,6 +113,40 @@ TEST(AnalysisFiles, FigureTextFromFilesIsEscaped) {
   EXPECT_NE(dockability_svg(a).find("study&lt;/text&gt;&lt;script&gt;"), std::string::npos);
 }
 
+// A person reads the figures without the code: units on the colour bar and v_th, ticks in
+// metres on every panel (extent 0.4 m: -0.4, 0, 0.4), a title that fits the figure's width.
+TEST(AnalysisFiles, FiguresCarryUnitsAndTicks) {
+  const Analysis& a = small_analysis();
+  for (const std::string& svg : {dockability_svg(a), direction_svg(a, 0)}) {
+    EXPECT_NE(svg.find(">v_th 0.15 m/s</text>"), std::string::npos);
+    EXPECT_NE(svg.find(">0 m/s</text>"), std::string::npos);
+  }
+  const std::string overview = dockability_svg(a);
+  std::size_t ticks = 0;
+  for (std::size_t at = overview.find(">-0.4</text>"); at != std::string::npos; at = overview.find(">-0.4</text>", at + 1)) {
+    ++ticks;
+  }
+  EXPECT_EQ(ticks, 2 * a.directions.size()) << "a u and a v tick label on each panel";
+  // The title's longest line at 15 px (about 0.6 em a character) fits the figure's width.
+  const std::size_t width_at = overview.find("width=\"") + 7;
+  const double width = std::stod(overview.substr(width_at));
+  const std::size_t title = overview.find("font-size=\"15\">");
+  const std::size_t title_end = overview.find("</text>", title);
+  EXPECT_LT(20.0 + 0.6 * 15.0 * static_cast<double>(title_end - title - 16), width);
+}
+
+TEST(AnalysisFiles, NotJsonIsSaidInWords) {
+  try {
+    read_text("name: quick\ndirections: []\n");
+    ADD_FAILURE() << "a YAML file was read as an analysis";
+  } catch (const AnalysisFileError& e) {
+    const std::string error = e.what();
+    EXPECT_EQ(error.rfind("test.json: not JSON: invalid literal at line 1, column 2; expected an analysis.json", 0), 0u)
+        << error;
+    EXPECT_EQ(error.find("json.exception"), std::string::npos) << error;
+  }
+}
+
 TEST(AnalysisFiles, PoseSearchIsRecorded) {
   Analysis a = small_analysis();
   EXPECT_EQ(a.search, PoseSearch{}) << "analyze() records the search it ran with";

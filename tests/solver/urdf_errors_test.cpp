@@ -83,6 +83,18 @@ TEST_F(UrdfErrors, MalformedXml) {
               AllOf(HasSubstr("bad.urdf"), HasSubstr("malformed URDF")));
 }
 
+// A file cut short mid-attribute: urdfdom's TinyXML says only "Error reading Attributes."; the
+// error gives the line and the element instead.
+TEST_F(UrdfErrors, TruncatedXmlNamesTheLineAndElement) {
+  EXPECT_EQ(error_of(write("cut.urdf", "<robot name='x'>\n  <link name='a'/>\n  <joint name='j' type='revolute'>\n"
+                                        "    <origin xyz=\"0 0")),
+            (dir_ / "cut.urdf").string() +
+                ": malformed URDF: line 4, <origin>: an attribute is not written name=\"value\" "
+                "(XML_ERROR_PARSING_ATTRIBUTE)");
+  EXPECT_THAT(error_of(write("open.urdf", "<robot name='x'>\n<link name='a'>\n")),
+              AllOf(HasSubstr("open.urdf: malformed URDF: line "), HasSubstr("is the file cut short?")));
+}
+
 TEST_F(UrdfErrors, UnknownRootAndTip) {
   EXPECT_THAT(error_of(arm(), {.root_link = "nowhere", .tip_link = "", .joint_limits_yaml = {}}),
               HasSubstr("unknown root link 'nowhere'"));

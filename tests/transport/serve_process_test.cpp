@@ -235,7 +235,7 @@ TEST_F(ServeProcessTest, PlanCommandPrintsTheReply) {
   EXPECT_EQ(json["nominal_pose"]["q"].size(), static_cast<std::size_t>(chain.dof()));
   const auto [bad, bad_code] = run("plan --heading 180 --pitch 95 --timeout 5 --domain " + std::to_string(domain));
   EXPECT_EQ(bad_code, 1) << bad;
-  EXPECT_NE(bad.find("pitch_rad"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("--pitch = 95°, outside (-90°, 90°)"), std::string::npos) << bad;
 }
 
 // `dockplan plan` for a direction between the study's two (15 deg from each, beyond the 5 deg
@@ -308,6 +308,13 @@ TEST_F(ServeProcessTest, PlanCommandWithoutServiceFailsClearly) {
   EXPECT_NE(output.find("no plan service answered within 0.5 s"), std::string::npos) << output;
 }
 
+// plan-bench without a service is a "no service" exit like plan's, not a generic error.
+TEST_F(ServeProcessTest, PlanBenchWithoutServiceExitsLikePlan) {
+  const auto [output, code] = run("plan-bench --timeout 0.2 --requests 5 --domain " + std::to_string(domain));
+  EXPECT_EQ(code, 2) << output;
+  EXPECT_NE(output.find("dockplan plan-bench: no plan service answered within 1.0 s"), std::string::npos) << output;
+}
+
 TEST_F(ServeProcessTest, PlanBenchReportsItsFigures) {
   const auto [output, code] = run("plan-bench --start-service --model " + testing::reference_urdf() +
                                   " --analysis " + analysis_file +
@@ -322,6 +329,12 @@ TEST_F(ServeProcessTest, PlanBenchReportsItsFigures) {
     EXPECT_GT(json["bare_fastdds"][key].get<double>(), 0.0) << key;
   }
   EXPECT_LE(json["p50_us"].get<double>(), json["p99_us"].get<double>());
+  // Only what this run measured: no figure from another machine, no targets.
+  EXPECT_FALSE(json.contains("peer_figure")) << output;
+  EXPECT_FALSE(json.contains("targets")) << output;
+  // One service's progress on stderr: the baseline's ("... (fixed reply) ...") goes to its log.
+  EXPECT_EQ(output.find("(fixed reply)"), std::string::npos) << output;
+  EXPECT_NE(output.find("dockplan serve: serving"), std::string::npos) << output;
 }
 
 }  // namespace

@@ -86,7 +86,7 @@ void Validate(const ParticipantOptions& options) {
   }
   if (!options.profile_file.empty()) {
     if (!std::filesystem::is_regular_file(options.profile_file)) {
-      throw TransportError("dds-profile: '" + options.profile_file + "' is not a readable file");
+      throw TransportError("dds-profile: " + options.profile_file + ": no such file");
     }
     if (options.profile_name.empty()) throw TransportError("dds-profile-name: empty");
     return;

@@ -265,8 +265,8 @@ bool gjk_distance(fcl::GJKSolverType solver, const CollisionBody& a, const Eigen
 
 // Both GJK solvers, keeping the closer witness pair: each returns two points on (within noise) the
 // shapes, so either distance bounds the true one from above. libccd is the more accurate (~1e-10 m)
-// but stalls on exactly parallel flat faces (coaxial cylinders face to face: 0.412 m for 0.4 m; FCL
-// issue #508 for boxes), where the independent solver is right. A solver that finds the shapes intersecting proves it. When libccd
+// but stalls on exactly parallel flat faces (coaxial cylinders face to face: 0.412 m for 0.4 m; for
+// boxes see github.com/flexible-collision-library/fcl/issues/508), where the independent solver is right. A solver that finds the shapes intersecting proves it. When libccd
 // is already below enough_below (an upper bound below it answers the caller), it alone reports.
 void exact_distance(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, const CollisionBody& b,
                     const Eigen::Isometry3d& X_RCb, PairDistance* out,

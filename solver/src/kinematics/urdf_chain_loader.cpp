@@ -16,6 +16,7 @@
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/solver/kinematics/model_error.hpp"
 #include "kinematics/urdf_pose.hpp"
+#include "kinematics/urdf_xml_error.hpp"
 
 namespace dockplan::solver {
 namespace {
@@ -102,6 +103,9 @@ class ChainBuilder {
     if (!std::filesystem::is_regular_file(urdf_) || !in) fail("no such file");
     std::stringstream buffer;
     buffer << in.rdbuf();
+    if (const std::string xml = internal::urdf_xml_error(buffer.str()); !xml.empty()) {
+      fail("malformed URDF: " + xml);
+    }
     const std::lock_guard<std::mutex> lock(console_mutex());
     CapturedLog log;
     model_ = urdf::parseURDF(buffer.str());

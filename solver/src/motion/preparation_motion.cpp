@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -259,6 +260,7 @@ std::vector<JointVector> read_predefined_waypoints(const std::filesystem::path& 
   const auto bad = [&path](const std::string& what) {
     return ModelError(path.string() + ": " + what);
   };
+  if (!std::filesystem::is_regular_file(path)) throw bad("no such file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path.string());

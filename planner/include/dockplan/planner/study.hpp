@@ -18,7 +18,7 @@ class StudyError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// How a path with several docking poses is scored (docs/design.md "Dockability metric").
+/// How a path with several docking poses is scored (docs/design.md "Words", the dockability metric).
 enum class BranchPolicy {
   kBest,        ///< each pose of P; each neighbour uses its fastest-to-reach pose; best pose of P
   kContinuity,  ///< one pose per path, continued from its neighbour (the paper's)

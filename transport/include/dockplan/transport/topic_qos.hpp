@@ -1,5 +1,5 @@
 #pragma once
-// The QoS of each row of docs/design.md's topic table, and the topic names (ROS 2's mapping: rt/ for
+// The QoS of each row of docs/dds-interface.md's topic table, and the topic names (ROS 2's mapping: rt/ for
 // topics, rq/ + rr/ for services), so every writer and reader of a topic agrees.
 
 #include <string_view>

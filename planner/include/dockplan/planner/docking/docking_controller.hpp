@@ -192,7 +192,7 @@ struct TickResult {
 /// |(u̇, v̇)| with m(P) of the vehicle's current grid path under the arm's acceleration limits:
 /// when the analysis's study is not acceleration_aware, the constructor re-scores its poses
 /// with rest-to-rest transfer times (evaluate_direction), so Q, the optimal paths and the
-/// nominal poses are those that hold on the real arm (docs/design.md "Dockability metric").
+/// nominal poses are those that hold on the real arm (docs/design.md "Words", the dockability metric).
 /// The controller owns one re-plan worker thread for its lifetime (ControllerOptions::replan),
 /// which waits on a condition variable and solves one interception at a time.
 class DockingController {

@@ -66,6 +66,22 @@ struct PathPoses {
   int constrained_solves = 0;  ///< Ipopt runs solve_all() spent on the path (<= constrained_attempts)
 };
 
+/// The attempt that came nearest a docking pose on a path where no seed converged, and the
+/// constraint that held it back there (binding): kJointLimits when it lies beyond a joint's
+/// limits, kCollision when it is within them but closer than the clearance, kOutOfReach when it
+/// is within both and still short of the grasp frame.
+struct NearestAttempt {
+  NoPoseReason binding = NoPoseReason::kNone;
+  JointVector q;                       ///< the attempt, moved by whole turns into the limits where possible
+  double position_error_m = 0.0;       ///< TCP to the path line, m
+  double orientation_error_rad = 0.0;  ///< TCP frame to the grasp frame (axis mode: x axis to -d), rad
+  int joint = -1;                      ///< kJointLimits: the joint farthest beyond its limits
+  double clearance_m = 0.0;            ///< kCollision: the least distance, m
+  std::string link_a, link_b;          ///< kCollision: the closest pair
+  double path_distance_m = 0.0;        ///< the path line's distance from the first joint's origin, m
+  double reach_bound_m = 0.0;          ///< reach_upper_bound() of the chain, m
+};
+
 /// Solves docking-pose IK for one chain. Thread-safe: const methods may run concurrently.
 class DockingPoseSolver {
  public:
@@ -93,6 +109,11 @@ class DockingPoseSolver {
   /// solve_all, finds only the branches the seeds lead to.
   std::vector<DockingPose> solve_from(const ApproachPath& path,
                                       std::span<const JointVector> seeds) const;
+
+  /// For a path whose solve_all() found no pose: the unconstrained Levenberg–Marquardt attempt
+  /// from every deterministic seed, the one nearest the grasp frame, and what binds it there.
+  /// Costs about as much as solve_all(); meant for telling a person why, not for the analysis.
+  NearestAttempt nearest_attempt(const ApproachPath& path) const;
 
   /// Residual, limits and clearance of q at its best s on path; true when it is a docking pose.
   bool verify(const ApproachPath& path, const JointVector& q, DockingPose* pose) const;
