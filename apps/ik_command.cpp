@@ -132,10 +132,10 @@ int run_ik(const IkArgs& args) {
           {"q", std::vector<double>(nearest->q.data(), nearest->q.data() + nearest->q.size())},
           {"position_error_m", nearest->position_error_m},
           {"orientation_error_deg", nearest->orientation_error_rad / kDegree},
-          {"joint", nearest->joint >= 0 ? nlohmann::json(chain.joint(nearest->joint).name) : nullptr},
+          {"joint", nearest->joint >= 0 ? nlohmann::json(chain.joint(nearest->joint).name) : nlohmann::json(nullptr)},
           {"clearance_m", nearest->binding == solver::NoPoseReason::kCollision
                               ? nlohmann::json(nearest->clearance_m)
-                              : nullptr},
+                              : nlohmann::json(nullptr)},
           {"path_distance_m", nearest->path_distance_m},
           {"reach_bound_m", nearest->reach_bound_m}};
     }

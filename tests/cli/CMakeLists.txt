@@ -66,8 +66,8 @@ dockplan_cli_exit(motion_from_outside_limits_rad CODE 1 ARGS motion --rad --from
   PASS "--from\\[2\\] \\(shoulder\\) = 2 rad, outside \\[-1.745 rad, 1.745 rad\\]")
 dockplan_cli_exit(motion_v0_beyond_velocity CODE 1 ARGS motion --from ${zero} --to 10 0 0 0 0 --v0 100 0 0 0 0
   PASS "--v0\\[1\\] \\(slew\\) = 100°/s, outside \\[-45.8366°/s, 45.8366°/s\\]")
-dockplan_cli_exit(motion_v0_cannot_brake CODE 1 ARGS motion --from 140 0 0 0 0 --to ${zero} --v0 45 0 0 0 0
-  PASS "--v0\\[1\\] \\(slew\\) = 45°/s: braking at 114.592°/s² from --from\\[1\\] = 140° stops at")
+dockplan_cli_exit(motion_v0_cannot_brake CODE 1 ARGS motion --from 145 0 0 0 0 --to ${zero} --v0 45 0 0 0 0
+  PASS "--v0\\[1\\] \\(slew\\) = 45°/s: braking at 114.592°/s² from --from\\[1\\] = 145° stops at 153.8")
 dockplan_cli_exit(motion_jerk_not_positive CODE 1 ARGS motion --from ${zero} --to 10 0 0 0 0 --jerk 1000 0 1000 1000 1000
   PASS "--jerk\\[2\\] \\(shoulder\\) = 0°/s³: must be finite and > 0")
 dockplan_cli_exit(motion_jerk_full_state CODE 1
