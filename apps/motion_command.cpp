@@ -177,13 +177,14 @@ int run(const MotionArgs& args) {
 
   solver::MotionLimits limits = solver::MotionLimits::FromChain(chain);
   if (!args.jerk.empty()) {
-    limits.jerk = to_si(args.jerk, chain, args.radians, "--jerk");
-    checks.jerks(limits.jerk);
+    const solver::JointVector jerk = to_si(args.jerk, chain, args.radians, "--jerk");
+    checks.jerks(jerk);
     if (args.transcription.formulation != "condensed") {
       throw std::invalid_argument("--jerk needs --formulation condensed (jerk limits are transcribed "
                                   "only there); drop --formulation " + args.transcription.formulation +
                                   " or --jerk");
     }
+    limits = limits.WithJerk(jerk);
   }
   solver::SynchronizedProfile profile;
   std::string message;
