@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -305,7 +306,7 @@ void check_study_reach(const Study& study, const solver::KinematicChain& chain, 
 
 Study load_study(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw StudyError(path.string() + ": cannot open study file");
+  if (!std::filesystem::is_regular_file(path) || !in) throw StudyError(path.string() + ": no such file");
   std::ostringstream text;
   text << in.rdbuf();
   Study study = parse_study(text.str(), path.string());
