@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <mutex>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -124,7 +125,8 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   if (study.collision_checking) {
     clearance = solver::ClearanceModel::Load(chain, model, solver::ClearanceModel::default_srdf(model));
   }
-  const planner::Analysis analysis = load_analysis(chain, clearance ? &*clearance : nullptr, study, model);
+  const planner::Analysis analysis =
+      options.analysis ? *options.analysis : load_analysis(chain, clearance ? &*clearance : nullptr, study, model);
   const Eigen::Vector3d ref =
       scenario.reference_point_m.value_or(chain.X_R_fixed(study.reference_link).translation());
   scenario.reference_point_m = ref;
@@ -146,6 +148,28 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   // A fix every 1/rate after latency; two in a row may drop out before the state is stale.
   controller_options.state_timeout_s =
       std::max(0.5, 2.5 / scenario.sensor.rate_hz + scenario.sensor.latency_s);
+  controller_options.prediction =
+      options.position_only_prediction ? docking::PredictionModel::kPositionOnly : docking::PredictionModel::kVelocity;
+  controller_options.delay_compensation = options.delay_compensation;
+  if (!std::isnan(options.prediction_filter_s)) controller_options.prediction_filter_s = options.prediction_filter_s;
+  // The navigation source's velocity noise is known from its data sheet (here: the scenario); a
+  // deployment configures it likewise. The pose covariance of each fix carries the position noise.
+  if (options.estimator_matched_to_sensor && scenario.sensor.mode == hardware::SensorConfig::Mode::kDvlIns) {
+    controller_options.estimator.velocity_std_mps = std::max(1e-3, scenario.sensor.velocity_noise_mps);
+  }
+  // ... and the vehicle's motion from the scenario: the gantry drives the mock-up at a constant
+  // velocity plus an optional sinusoidal sway (amplitude A, period T), whose velocity A·2π/T turns
+  // over in a quarter period; the white-acceleration density that covers that change is
+  // (A·2π/T)² / (T/4), floored at 1e-4 m²/s³ (0.01 m/s of velocity change over 1 s, for what
+  // the scenario does not model). A still current would otherwise be tracked as if it could change
+  // by 0.1 m/s within a second (the estimator's default), and the prediction to capture, seconds
+  // ahead, would carry that uncertainty.
+  if (options.estimator_matched_to_sensor) {
+    const double a = scenario.path.sway_amplitude_m, period = scenario.path.sway_period_s;
+    const double sway_speed = period > 0.0 ? a * 2.0 * std::numbers::pi / period : 0.0;
+    const double psd = period > 0.0 ? sway_speed * sway_speed / (0.25 * period) : 0.0;
+    controller_options.estimator.acceleration_psd = std::max(1e-4, psd);
+  }
   docking::DockingController controller(chain, analysis, clearance ? &*clearance : nullptr, controller_options);
 
   // One participant per role.

@@ -7,10 +7,12 @@
 #include <cstdint>
 #include <limits>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dockplan/hardware/scenario.hpp"
+#include "dockplan/planner/analysis.hpp"
 #include "dockplan/transport/participant.hpp"
 
 namespace dockplan::apps {
@@ -38,6 +40,21 @@ struct SimOptions {
   /// v0 = v); NaN: (0, scenario's v0).
   double crossing_u_m = std::numeric_limits<double>::quiet_NaN();
   double crossing_v_m = std::numeric_limits<double>::quiet_NaN();
+  /// The controller's prediction: false = velocity-based (its default), true = position-only
+  /// (the paper's servoing) [false].
+  bool position_only_prediction = false;
+  /// The controller compensates its delays (extrapolates the estimate to now, adds the measured
+  /// latency to the horizon) [true].
+  bool delay_compensation = true;
+  /// The controller's low-pass on the predicted path, s; NaN: the controller's default.
+  double prediction_filter_s = std::numeric_limits<double>::quiet_NaN();
+  /// The estimator is configured for the scenario: its measured-velocity noise is the sensor's
+  /// (velocity_noise_mps) and its process noise covers the vehicle's motion (see the .cpp) [true];
+  /// false: the estimator's defaults (0.05 m/s, 0.01 m²/s³).
+  bool estimator_matched_to_sensor = true;
+  /// The study's analysis (model hash set), when the caller has it: runs of one scenario share it
+  /// (Monte Carlo); null: analysed at the start of the run [null].
+  std::shared_ptr<const planner::Analysis> analysis;
   transport::ParticipantOptions dds;
 };
 

@@ -31,6 +31,9 @@ struct SimArgs {
   double bridge_rate_hz = 100.0;
   double watchdog_s = 0.0;
   bool zero_order_hold = false;
+  std::string prediction = "velocity";
+  bool no_delay_compensation = false;
+  double prediction_filter_s = -1.0;
   DdsFlags dds;
 };
 
@@ -47,6 +50,12 @@ int sim(const SimArgs& args) {
   options.bridge_rate_hz = args.bridge_rate_hz;
   options.watchdog_s = args.watchdog_s;
   options.zero_order_hold = args.zero_order_hold;
+  if (args.prediction != "velocity" && args.prediction != "position-only") {
+    throw std::invalid_argument("--prediction = " + args.prediction + ": must be velocity or position-only");
+  }
+  options.position_only_prediction = args.prediction == "position-only";
+  options.delay_compensation = !args.no_delay_compensation;
+  if (args.prediction_filter_s >= 0.0) options.prediction_filter_s = args.prediction_filter_s;
   const hardware::Scenario scenario = hardware::LoadScenario(args.scenario);
   const SimSummary summary = RunLabSimulation(scenario, args.model, args.study, options);
   WriteSimOutputs(summary, args.out);
@@ -89,6 +98,13 @@ Command add_sim_command(CLI::App& app) {
   sub->add_option("--watchdog", args->watchdog_s, "bridge watchdog, s (0: max(0.1, 2.5 control periods))")
       ->capture_default_str();
   sub->add_flag("--zero-order-hold", args->zero_order_hold, "the bridge holds positions between setpoints");
+  sub->add_option("--prediction", args->prediction,
+                  "velocity: the drift carries the predicted path to capture; position-only: the current path")
+      ->capture_default_str();
+  sub->add_flag("--no-delay-compensation", args->no_delay_compensation,
+                "use the estimate at its newest fix, without the measured latency");
+  sub->add_option("--prediction-filter", args->prediction_filter_s,
+                  "low-pass time constant on the predicted path, s (default: the controller's)");
   add_dds_flags(sub, &args->dds);
   return {sub, [args]() { return sim(*args); }};
 }

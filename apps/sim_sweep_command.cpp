@@ -30,6 +30,9 @@ struct Setup {
   std::string preset;
   double rate_hz = 100.0;
   bool zero_order_hold = false;
+  bool position_only = false;
+  bool delay_compensation = true;
+  double prediction_filter_s = std::nan("");
 };
 
 struct Sweep {
@@ -62,6 +65,14 @@ double number(const std::filesystem::path& file, const YAML::Node& node, const s
   fail(file, key, "missing or not a finite number");
 }
 
+bool boolean(const std::filesystem::path& file, const YAML::Node& node, const std::string& key) {
+  try {
+    return node.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  fail(file, key, "'" + (node.IsScalar() ? node.Scalar() : std::string("<not a scalar>")) + "': must be true or false");
+}
+
 Sweep load_sweep(const std::filesystem::path& file) {
   YAML::Node root;
   try {
@@ -90,10 +101,23 @@ Sweep load_sweep(const std::filesystem::path& file) {
     Setup setup;
     setup.name = e.first.as<std::string>();
     const std::string key = "setups." + setup.name;
-    check_keys(file, e.second, key, {"preset", "rate_hz", "zero_order_hold"});
+    check_keys(file, e.second, key,
+               {"preset", "rate_hz", "zero_order_hold", "prediction", "delay_compensation", "prediction_filter_s"});
     if (e.second["preset"]) setup.preset = e.second["preset"].as<std::string>();
     if (e.second["rate_hz"]) setup.rate_hz = number(file, e.second["rate_hz"], key + ".rate_hz");
-    if (e.second["zero_order_hold"]) setup.zero_order_hold = e.second["zero_order_hold"].as<bool>();
+    if (e.second["zero_order_hold"]) setup.zero_order_hold = boolean(file, e.second["zero_order_hold"], key + ".zero_order_hold");
+    if (e.second["prediction"]) {
+      const std::string model = e.second["prediction"].as<std::string>();
+      if (model != "velocity" && model != "position-only") {
+        fail(file, key + ".prediction", "'" + model + "': must be velocity or position-only");
+      }
+      setup.position_only = model == "position-only";
+    }
+    if (e.second["delay_compensation"]) setup.delay_compensation = boolean(file, e.second["delay_compensation"], key + ".delay_compensation");
+    if (e.second["prediction_filter_s"]) {
+      setup.prediction_filter_s = number(file, e.second["prediction_filter_s"], key + ".prediction_filter_s");
+      if (setup.prediction_filter_s < 0.0) fail(file, key + ".prediction_filter_s", "must be >= 0 s");
+    }
     s.setups.push_back(setup);
   }
   return s;
@@ -182,6 +206,9 @@ int sim_sweep(const SweepArgs& args) {
         o.preset = sweep.setups[s].preset;
         o.control_rate_hz = sweep.setups[s].rate_hz;
         o.zero_order_hold = sweep.setups[s].zero_order_hold;
+        o.position_only_prediction = sweep.setups[s].position_only;
+        o.delay_compensation = sweep.setups[s].delay_compensation;
+        o.prediction_filter_s = sweep.setups[s].prediction_filter_s;
         o.lateral_velocity_mps = sweep.lateral_velocities_mps[k];
         o.drift_centre_s = sweep.drift_centre_s;
         o.seed_offset = static_cast<std::uint64_t>(r);

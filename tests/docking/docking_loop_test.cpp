@@ -66,6 +66,12 @@ struct LoopRecord {
   double capture_error_m = kInf;
   double capture_lateral_error_m = kInf;  // its part in the projection plane
   double mean_tracking_error_m = 0.0;     // over the SERVOING ticks, against the prediction
+  // At the probe tick (Scenario::probe_after_servo_s into SERVOING): the TCP's and the vehicle's
+  // offsets along h, the controller's along-path distance to the grasp point and the true one
+  // (the TCP's along-path position less the vehicle's), m.
+  double probe_s = kInf;
+  double probe_tcp_u_m = kInf, probe_vehicle_u_m = kInf;
+  double probe_distance_m = kInf, probe_true_distance_m = kInf;
 };
 
 // How the vehicle drifts: from the moment SERVOING starts, or once it is within a distance of the
@@ -90,6 +96,8 @@ struct Scenario {
   double dt_s = kDt;  // the tick period (the controller's rate_hz must match)
   double jump_m = 0.0;  // the vehicle's path jumps sideways (along h) by this ...
   double jump_after_servo_s = kInf;  // ... this long into SERVOING
+  double state_latency_s = 0.0;  // the DVL-INS states arrive this late (stamped when measured)
+  double probe_after_servo_s = kInf;  // LoopRecord's probe, this long into SERVOING
 };
 
 LoopRecord run_loop(DockingController& controller, Scenario scenario) {
@@ -149,15 +157,15 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
       EXPECT_TRUE(controller.offer_vehicle_state(fix, now).accepted());
       record.last_state_stamp_s = now - 0.3;
     }
-    if (!scenario.usbl_only && k % per_state == 0 && !silent) {
-      VehicleStateSample sample = vehicle.sample(now);
+    if (!scenario.usbl_only && k % per_state == 0 && !silent && now >= scenario.state_latency_s) {
+      VehicleStateSample sample = vehicle.sample(now - scenario.state_latency_s);
       if (scenario.noisy) {
         sample.p_DV += noise3(0.01);
         sample.v_DV_mps += noise3(0.01);
       }
       const IntakeResult r = controller.offer_vehicle_state(sample, now);
       EXPECT_TRUE(r.accepted()) << r.message;
-      record.last_state_stamp_s = now;
+      record.last_state_stamp_s = now - scenario.state_latency_s;
     }
     if (scenario.noisy && k % (10 * per_state) == 3 * per_state && !silent) {
       VehicleStateSample fix = vehicle.sample(now - 0.3);
@@ -204,6 +212,17 @@ LoopRecord run_loop(DockingController& controller, Scenario scenario) {
                 << " ttc " << status.time_to_capture_s << "\n";
     }
     if (result.phase == Phase::kServoing && record.servo_start_s == kInf) record.servo_start_s = now;
+    if (result.phase == Phase::kServoing && record.probe_s == kInf &&
+        now >= record.servo_start_s + scenario.probe_after_servo_s) {
+      const solver::ApproachDirection d = servo_direction();
+      const Eigen::Vector3d tcp = servo_chain().tip_pose(setpoint.q.data()).p_RT - reference_point();
+      const Eigen::Vector3d vehicle_now = vehicle.position(now) - reference_point();
+      record.probe_s = now;
+      record.probe_tcp_u_m = d.h().dot(tcp);
+      record.probe_vehicle_u_m = d.h().dot(vehicle_now);
+      record.probe_distance_m = status.distance_to_grasp_m;
+      record.probe_true_distance_m = d.d().dot(tcp) - d.d().dot(vehicle_now);
+    }
     if (result.phase == Phase::kServoing) {
       ++servo_ticks;
       tracking_sum += status.tracking_error_m;
@@ -447,6 +466,87 @@ TEST(DockingLoop, BlendingTheInnovationSmoothsTheTrackingOfOneHertzFixes) {
   std::cout << "mean tracking error: blended " << with_blend.mean_tracking_error_m << " m, raw "
             << without.mean_tracking_error_m << " m\n";
   EXPECT_LT(with_blend.mean_tracking_error_m, without.mean_tracking_error_m);
+}
+
+// Position-only prediction (the paper's servoing) puts the arm on the path the vehicle is on now;
+// the velocity-based prediction (the default) on the path it will be on at capture. Probed 1 s
+// into SERVOING, about 3 s before capture, on a vehicle drifting at half the metric: the two
+// differ by the drift over the time still to go.
+TEST(DockingLoop, PositionOnlyPredictionServoesOnTheCurrentPathVelocityOnTheCaptureOne) {
+  Scenario s = approach(-0.1);
+  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+  s.probe_after_servo_s = 1.0;
+  const auto run = [&s](PredictionModel model) {
+    ControllerOptions options;
+    options.prediction = model;
+    DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+    const LoopRecord r = run_loop(controller, s);
+    EXPECT_EQ(r.final_phase, Phase::kDocked) << r.fallback_reason;
+    EXPECT_LT(r.probe_s, r.docked_s);
+    return r;
+  };
+  const LoopRecord velocity = run(PredictionModel::kVelocity);
+  const LoopRecord position = run(PredictionModel::kPositionOnly);
+  // The drift starts at SERVOING (drift_from_s is set in the loop): u at capture from the rate.
+  const double u_at_capture = velocity.probe_vehicle_u_m + s.drift_rate_mps * (velocity.docked_s - velocity.probe_s);
+  const double drift_to_go = s.drift_rate_mps * (velocity.docked_s - velocity.probe_s);
+  std::cout << "probe: TCP u " << velocity.probe_tcp_u_m << " m (velocity), " << position.probe_tcp_u_m
+            << " m (position-only); vehicle u " << velocity.probe_vehicle_u_m << " m now, "
+            << u_at_capture << " m at capture\n";
+  ASSERT_GT(drift_to_go, 0.1);
+  EXPECT_NEAR(velocity.probe_tcp_u_m, u_at_capture, 0.2 * drift_to_go);
+  EXPECT_NEAR(position.probe_tcp_u_m, position.probe_vehicle_u_m, 0.2 * drift_to_go);
+  // The position-only arm follows the vehicle: it docks, but only by catching up at the end.
+  EXPECT_GT(std::abs(position.probe_tcp_u_m - u_at_capture), 0.8 * drift_to_go);
+}
+
+// Vehicle states 0.3 s late: with delay compensation (the default) the controller's distance to
+// the grasp point is the true one; without it the vehicle is where it was measured, 0.3-0.4 s of
+// approach (at 0.5 m/s) farther away.
+TEST(DockingLoop, WithoutDelayCompensationTheVehicleIsWhereItWasLastMeasured) {
+  const auto run = [](bool compensate) {
+    ControllerOptions options;
+    options.delay_compensation = compensate;
+    options.prediction = PredictionModel::kPositionOnly;
+    DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+    Scenario s = approach(-0.1);
+    s.state_latency_s = 0.3;
+    s.probe_after_servo_s = 1.0;
+    const LoopRecord r = run_loop(controller, s);
+    EXPECT_EQ(r.final_phase, Phase::kDocked) << r.fallback_reason;
+    return r;
+  };
+  const LoopRecord on = run(true);
+  const LoopRecord off = run(false);
+  std::cout << "distance to grasp: true " << on.probe_true_distance_m << " m, compensated "
+            << on.probe_distance_m << " m; true " << off.probe_true_distance_m
+            << " m, uncompensated " << off.probe_distance_m << " m\n";
+  EXPECT_NEAR(on.probe_distance_m, on.probe_true_distance_m, 0.03);
+  EXPECT_GT(off.probe_distance_m - off.probe_true_distance_m, 0.5 * 0.3 - 0.03);
+  EXPECT_LT(off.probe_distance_m - off.probe_true_distance_m, 0.5 * 0.4 + 0.03);
+}
+
+// The prediction filter removes the fix-to-fix noise of a velocity-based prediction seconds
+// ahead: on noisy navigation (DVL-INS 1 cm, 1 cm/s; 1 Hz USBL fixes with outliers) the arm's
+// tracking error against the prediction is smaller on average with it, and it still docks.
+TEST(DockingLoop, ThePredictionFilterSmoothsTheTrackingOfNoisyNavigation) {
+  const auto run = [](double filter_s) {
+    ControllerOptions options;
+    options.prediction_filter_s = filter_s;
+    DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+    Scenario s = approach(-0.1);
+    s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
+    s.noisy = true;
+    const LoopRecord r = run_loop(controller, s);
+    EXPECT_EQ(r.final_phase, Phase::kDocked) << r.fallback_reason;
+    return r;
+  };
+  const LoopRecord filtered = run(ControllerOptions{}.prediction_filter_s);
+  const LoopRecord raw = run(0.0);
+  std::cout << "mean tracking error: filtered " << filtered.mean_tracking_error_m << " m, raw "
+            << raw.mean_tracking_error_m << " m\n";
+  ASSERT_GT(ControllerOptions{}.prediction_filter_s, 0.0);
+  EXPECT_LT(filtered.mean_tracking_error_m, 0.8 * raw.mean_tracking_error_m);
 }
 
 // The staleness reason says when a source's own rate cannot meet the timeout.
@@ -760,6 +860,12 @@ TEST(DockingController, RejectsBadOptionsByName) {
   o = {};
   o.state_timeout_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(message(o), "ControllerOptions::state_timeout_s = nan: must be finite and > 0");
+  o = {};
+  o.prediction_filter_s = -0.5;
+  EXPECT_EQ(message(o), "ControllerOptions::prediction_filter_s = -0.5: must be finite and >= 0");
+  o = {};
+  o.prediction = static_cast<PredictionModel>(7);
+  EXPECT_EQ(message(o), "ControllerOptions::prediction = 7: must be kVelocity or kPositionOnly");
   o = {};
   o.estimator.gate_chi2 = -1.0;
   EXPECT_NE(message(o).find("gate_chi2"), std::string::npos);

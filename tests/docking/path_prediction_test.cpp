@@ -51,6 +51,21 @@ TEST(PathPrediction, AVehicleOnAKnownLineWithKnownDrift) {
   EXPECT_GT(p.current.metric_mps, 0.05);
 }
 
+TEST(PathPrediction, PositionOnlyPredictsTheCurrentPath) {
+  const DirectionAnalysis& direction = servo_analysis().directions[0];
+  PredictionOptions options;
+  options.model = PredictionModel::kPositionOnly;
+  const VehicleEstimate e = estimate_at(0.05, -0.02, -3.0, 0.04, -0.01, 0.5);
+  const PathPrediction p = predict_path(e, servo_direction(), reference_point(), -1.0, 0.2, direction, options);
+  EXPECT_NEAR(p.predicted_u_m, 0.05, 1e-12);
+  EXPECT_NEAR(p.predicted_v_m, -0.02, 1e-12);
+  EXPECT_EQ(p.drift_horizon_s, 0.0);
+  // The rest is judged as before: the lateral speed for the safety check, the time to capture.
+  EXPECT_NEAR(p.lateral_speed_mps, std::hypot(0.04, 0.01), 1e-12);
+  EXPECT_NEAR(p.time_to_capture_s, 4.0, 1e-12);
+  EXPECT_NEAR(p.horizon_s, 4.2, 1e-12);
+}
+
 TEST(PathPrediction, TimeToCaptureIsBounded) {
   const DirectionAnalysis& direction = servo_analysis().directions[0];
   PredictionOptions options;

@@ -60,6 +60,9 @@ void validate(const ControllerOptions& o) {
               o.target_velocity_smoothing <= 1.0,
           "target_velocity_smoothing", o.target_velocity_smoothing, "must be in (0, 1]");
   positive(o.max_direction_error_rad, "max_direction_error_rad");
+  non_negative(o.prediction_filter_s, "prediction_filter_s");
+  require(o.prediction == PredictionModel::kVelocity || o.prediction == PredictionModel::kPositionOnly,
+          "prediction", static_cast<double>(o.prediction), "must be kVelocity or kPositionOnly");
 }
 
 // The analysis with the metric that holds on the real arm (see DockingController).
@@ -522,6 +525,7 @@ void DockingController::enter_phase(Phase phase, double now_s) {
       grace_t0_ = now_s;
       seen_restarts_ = estimator_.restarts();
       smoothed_valid_ = false;  // the blend starts from the filter's estimate
+      filtered_valid_ = false;  // the prediction filter starts at the first prediction
       break;
     case Phase::kFallback:
       fallback_stage_ = FallbackStage::kHolding;
@@ -604,9 +608,13 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   const VehicleEstimate& estimate = estimate_;
   const DirectionAnalysis& direction =
       analysis_.directions[static_cast<std::size_t>(run.direction_index)];
-  prediction_ = predict_path(estimate, *run.direction, p_DR_, target_s_, estimate.latency_s,
-                             direction,
-                             {options_.max_capture_time_s, 0.02, options_.max_drift_std_m});
+  PredictionOptions prediction_options;
+  prediction_options.max_capture_time_s = options_.max_capture_time_s;
+  prediction_options.max_drift_std_m = options_.max_drift_std_m;
+  prediction_options.model = options_.prediction;
+  prediction_ = predict_path(estimate, *run.direction, p_DR_, target_s_,
+                             options_.delay_compensation ? estimate.latency_s : 0.0, direction,
+                             prediction_options);
   // The safety check judges the filter's own velocity, not the blended one: blending must not
   // delay a fallback by up to a fix period.
   {
@@ -669,7 +677,9 @@ void DockingController::stale_detail(double state_age_s) {
 // over the source's period: between the fixes of a slow source the predicted path then moves
 // smoothly from where it was toward where the filter says, instead of jumping at each fix.
 void DockingController::blend_estimate(double now_s) {
-  estimate_ = estimator_.predict(now_s);
+  // Without delay compensation the estimate stays at its newest fix: where the vehicle was.
+  const double t_estimate = options_.delay_compensation ? now_s : estimator_.stamp();
+  estimate_ = estimator_.predict(t_estimate);
   estimator_velocity_ = estimate_.v_mps;
   const bool restarted = estimator_.restarts() != seen_restarts_;
   const std::uint64_t updates = estimator_.updates();
@@ -685,7 +695,7 @@ void DockingController::blend_estimate(double now_s) {
                    : 0.0;
     }
     // The offset of where the blended estimate was heading from the new one, faded out from now.
-    const Eigen::Vector3d p_was = smoothed_p_ + smoothed_v_ * (now_s - smoothed_t_);
+    const Eigen::Vector3d p_was = smoothed_p_ + smoothed_v_ * (t_estimate - smoothed_t_);
     blend_p_ = p_was - estimate_.p_m;
     blend_v_ = smoothed_v_ - estimate_.v_mps;
     blend_t0_ = now_s;
@@ -697,8 +707,28 @@ void DockingController::blend_estimate(double now_s) {
   estimate_.v_mps += w * blend_v_;
   smoothed_p_ = estimate_.p_m;
   smoothed_v_ = estimate_.v_mps;
-  smoothed_t_ = now_s;
+  smoothed_t_ = t_estimate;
   smoothed_valid_ = true;
+}
+
+// The predicted path through a first-order low-pass (ControllerOptions::prediction_filter_s),
+// exact for any dt: weight 1 − exp(−dt/τ) on the new prediction.
+void DockingController::filter_prediction(double dt) {
+  PathPrediction& p = prediction_;
+  const bool restarted = estimator_.restarts() != filtered_restarts_;
+  filtered_restarts_ = estimator_.restarts();
+  const double tau = std::min(options_.prediction_filter_s, p.horizon_s);
+  if (!filtered_valid_ || restarted || tau <= 0.0) {
+    filtered_u_ = p.predicted_u_m;
+    filtered_v_ = p.predicted_v_m;
+    filtered_valid_ = true;
+    return;
+  }
+  const double w = 1.0 - std::exp(-std::max(0.0, dt) / tau);
+  filtered_u_ += w * (p.predicted_u_m - filtered_u_);
+  filtered_v_ += w * (p.predicted_v_m - filtered_v_);
+  p.predicted_u_m = filtered_u_;
+  p.predicted_v_m = filtered_v_;
 }
 
 // Warm IK on the predicted path: from the current target (continues its branch), else from the
@@ -774,6 +804,7 @@ std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double n
     hold(dt);
     return event;
   }
+  filter_prediction(dt);
   const solver::ApproachPath path(*run_->direction, prediction_.predicted_u_m,
                                   prediction_.predicted_v_m, p_DR_);
   // A restart of the filter is a real jump of the vehicle (consecutive fixes beyond the gate).
@@ -810,6 +841,8 @@ double DockingController::time_to_reach() const {
 
 void DockingController::maybe_request_replan(double now_s, const char* why) {
   if (!options_.replan || replan_busy_.load(std::memory_order_acquire)) return;
+  // The interception follows the vehicle's estimated velocity: not a position-only prediction.
+  if (options_.prediction == PredictionModel::kPositionOnly) return;
   if (now_s - replan_requested_at_ < options_.replan_interval_s) return;
   // The interception parametrises the vehicle's path by its velocity: a still vehicle has none.
   if (!(estimate_.v_mps.norm() > 1e-3)) return;

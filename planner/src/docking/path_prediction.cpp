@@ -62,8 +62,8 @@ PathPrediction predict_path(const VehicleEstimate& e, const solver::ApproachDire
     p.time_to_capture_s = p.distance_to_grasp_m > 0.0 ? bound : 0.0;
   }
   p.horizon_s = p.time_to_capture_s + std::max(0.0, latency_s);
-  p.drift_horizon_s = p.horizon_s;
-  if (options.max_drift_std_m > 0.0 && p.lateral_speed_std_mps * p.horizon_s > options.max_drift_std_m) {
+  p.drift_horizon_s = options.model == PredictionModel::kPositionOnly ? 0.0 : p.horizon_s;
+  if (options.model == PredictionModel::kVelocity && options.max_drift_std_m > 0.0 && p.lateral_speed_std_mps * p.horizon_s > options.max_drift_std_m) {
     p.drift_horizon_s = options.max_drift_std_m / p.lateral_speed_std_mps;
   }
   p.predicted_u_m = p.u_m + p.u_rate_mps * p.drift_horizon_s;

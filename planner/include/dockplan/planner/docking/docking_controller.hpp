@@ -73,6 +73,24 @@ struct ControllerOptions {
   /// horizon). A DVL-INS's drift is known to ~0.01 m/s and is extrapolated the whole way; a
   /// 1 Hz USBL's ~0.07 m/s only ~0.7 s: the arm then follows the path the vehicle is on.
   double max_drift_std_m = 0.05;
+  /// What the predicted path at capture is extrapolated from [kVelocity: the estimated lateral
+  /// velocity carries the path to the capture instant]. kPositionOnly: the docking pose of the
+  /// path the vehicle is on now (the paper's servoing); the interception re-plan, which needs the
+  /// vehicle's velocity, is then not used either.
+  PredictionModel prediction = PredictionModel::kVelocity;
+  /// Compensate the pipeline's delays [true]: the estimate is extrapolated from its newest fix to
+  /// the tick's now, and the prediction horizon adds the measured latency (receive − stamp).
+  /// false: the estimate at its newest fix is used as it stands (the vehicle where it was when
+  /// last measured), as by a controller that does not model its delays.
+  bool delay_compensation = true;
+  /// Time constant of a first-order low-pass on the predicted path (u, v), s [2; 0: none], at
+  /// most the prediction horizon (so that the filter has caught up with the latest prediction when
+  /// the vehicle arrives). A velocity-based prediction seconds ahead carries the velocity
+  /// estimate's noise times the horizon, fix by fix; with a constant drift the predicted path is a
+  /// fixed point, which the filter passes without lag while it removes that noise. A drift that
+  /// changes moves the predicted path, and the filter lags it by up to its time constant.
+  /// Restarted on entering SERVOING and at a restart of the estimator (a real jump).
+  double prediction_filter_s = 2.0;
   /// Consecutive ticks without a docking pose on the predicted path before FALLBACK [10]
   /// (the arm keeps its last target meanwhile).
   int ik_failure_ticks = 10;
@@ -255,6 +273,7 @@ class DockingController {
   };
   static constexpr int kMaxRateSources = 8;
   void blend_estimate(double now_s);
+  void filter_prediction(double dt);
   void stale_detail(double state_age_s);
 
   CommandOutcome command(PhaseEvent event, double now_s);
@@ -390,6 +409,10 @@ class DockingController {
   Eigen::Vector3d blend_p_ = Eigen::Vector3d::Zero(), blend_v_ = Eigen::Vector3d::Zero();
   double blend_t0_ = 0.0, blend_s_ = 0.0;
   Eigen::Vector3d estimator_velocity_ = Eigen::Vector3d::Zero();  // unblended, for the check
+  // The prediction filter (ControllerOptions::prediction_filter_s).
+  bool filtered_valid_ = false;
+  double filtered_u_ = 0.0, filtered_v_ = 0.0;
+  std::uint64_t filtered_restarts_ = 0;
   int updated_source_ = -1;  // source slot of the newest sample the filter took this tick
   std::array<SourceRate, kMaxRateSources> tick_rates_{};  // copied from rates_ at each drain
   int tick_rate_count_ = 0;

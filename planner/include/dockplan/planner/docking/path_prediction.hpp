@@ -11,6 +11,15 @@
 
 namespace dockplan::planner::docking {
 
+/// What the predicted path at capture is extrapolated from.
+enum class PredictionModel {
+  /// The vehicle's estimated lateral velocity carries its path forward to the capture instant.
+  kVelocity,
+  /// The path the vehicle is on now is the predicted path (the paper's servoing: the docking pose
+  /// of the current position; velocity-based prediction is its future work).
+  kPositionOnly,
+};
+
 /// Settings of predict_path(); defaults in brackets.
 struct PredictionOptions {
   /// Upper bound of the expected time to capture, s [10]: a vehicle barely approaching (or
@@ -24,6 +33,8 @@ struct PredictionOptions {
   /// A position-only 1 Hz source knows the drift to ~0.07 m/s; extrapolated 4 s ahead that is a
   /// path 0.3 m off, farther than not predicting at all.
   double max_drift_std_m = 0.0;
+  /// [kVelocity]; kPositionOnly predicts the current path (drift_horizon_s = 0).
+  PredictionModel model = PredictionModel::kVelocity;
 };
 
 /// The grid path of a direction analysis nearest an offset (u, v).
