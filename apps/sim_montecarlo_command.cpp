@@ -41,6 +41,7 @@ struct MonteCarloArgs {
   std::string scenario;
   int runs = 20;
   int outside_runs = -1;
+  int paper_runs = -1;
   std::uint64_t seed = 1;
   double noise_sigmas = 2.0;
   std::string out = "dockplan-montecarlo";
@@ -124,6 +125,7 @@ int montecarlo(const MonteCarloArgs& args) {
   const transport::ParticipantOptions dds = args.dds.options();
   if (args.runs < 1 || args.runs > 10000) throw std::invalid_argument("--runs = " + std::to_string(args.runs) + ": must be in [1, 10000]");
   const int outside_runs = args.outside_runs < 0 ? args.runs : args.outside_runs;
+  if (args.paper_runs > 10000) throw std::invalid_argument("--paper-runs = " + std::to_string(args.paper_runs) + ": must be in [0, 10000]");
   if (outside_runs > 10000) throw std::invalid_argument("--outside-runs = " + std::to_string(outside_runs) + ": must be in [0, 10000]");
   if (!(args.noise_sigmas >= 0.0 && args.noise_sigmas <= 10.0)) {
     throw std::invalid_argument("--noise-sigmas = " + std::to_string(args.noise_sigmas) + ": must be in [0, 10]");
@@ -161,6 +163,20 @@ int montecarlo(const MonteCarloArgs& args) {
     }
     g.window_end_s = nominal.simulated_s;
   }
+  // Capture comes when the vehicle reaches the docking pose's grasp point, whose along-path
+  // position differs from path to path: the window ends later by the spread of the analysed poses'
+  // s over Q (the vehicle must stay inside the guarantee while the gripper closes, too).
+  {
+    const planner::DirectionAnalysis& d = aware->directions.front();
+    double s_min = 1e300, s_max = -1e300;
+    for (std::size_t k = 0; k < d.best_pose.size(); ++k) {
+      if (d.guaranteed.label[k] < 0 || d.best_pose[k] < 0) continue;
+      const double s = d.poses[static_cast<std::size_t>(d.best_pose[k])].s_m;
+      s_min = std::min(s_min, s);
+      s_max = std::max(s_max, s);
+    }
+    if (s_max > s_min) g.window_end_s += (s_max - s_min) / scenario.path.approach_speed_mps;
+  }
   g.crossing_s = 0.5 * (g.window_start_s + g.window_end_s);
   g.d_th_m = study.d_th_m;
   g.lateral_speed_margin = planner::docking::ControllerOptions{}.lateral_speed_margin;
@@ -183,7 +199,8 @@ int montecarlo(const MonteCarloArgs& args) {
   std::mt19937_64 rng(args.seed);
   std::printf("%-20s %-40s %10s %8s %16s\n", "metric", "class", "docked", "rate", "95 % lower bound");
   int total_runs = 0;
-  for (const bool is_aware : {false, true}) {
+  // The metric the controller runs on first: its figures matter most when a run is cut short.
+  for (const bool is_aware : {true, false}) {
     const char* metric = is_aware ? "acceleration-aware" : "paper (infinite acc)";
     const planner::Analysis& analysis = is_aware ? *aware : *paper;
     const std::vector<Candidate> q = guaranteed_paths(analysis);
@@ -192,7 +209,7 @@ int montecarlo(const MonteCarloArgs& args) {
       continue;
     }
     for (const bool inside : {true, false}) {
-      const int runs = inside ? args.runs : outside_runs;
+      const int runs = !inside ? outside_runs : is_aware || args.paper_runs < 0 ? args.runs : args.paper_runs;
       std::uniform_int_distribution<std::size_t> pick(0, q.size() - 1);
       std::uniform_real_distribution<double> fraction(inside ? 0.0 : 1.2, inside ? 1.0 : 2.0);
       std::bernoulli_distribution sign(0.5);
@@ -263,6 +280,8 @@ Command add_sim_montecarlo_command(CLI::App& app) {
   sub->add_option("--runs", args->runs, "runs per metric and class")->capture_default_str();
   sub->add_option("--seed", args->seed, "seed of the path and speed draws")->capture_default_str();
   sub->add_option("--outside-runs", args->outside_runs, "runs per metric outside the guarantee (default: --runs)");
+  sub->add_option("--paper-runs", args->paper_runs,
+                  "runs inside the guarantee of the paper's metric (default: --runs)");
   sub->add_option("--noise-sigmas", args->noise_sigmas,
                   "margins for the navigation's noise inside the guarantee, in standard deviations of one fix")
       ->capture_default_str();

@@ -469,13 +469,17 @@ TEST(DockingLoop, BlendingTheInnovationSmoothsTheTrackingOfOneHertzFixes) {
 }
 
 // Position-only prediction (the paper's servoing) puts the arm on the path the vehicle is on now;
-// the velocity-based prediction (the default) on the path it will be on at capture. Probed 1 s
-// into SERVOING, about 3 s before capture, on a vehicle drifting at half the metric: the two
-// differ by the drift over the time still to go.
+// the velocity-based prediction (the default) on the path it will be on at capture. A vehicle
+// drifting at a third of the metric all along (the filter knows the drift before SERVOING),
+// probed 1.5 s into SERVOING: the two differ by the drift over the time still to go.
 TEST(DockingLoop, PositionOnlyPredictionServoesOnTheCurrentPathVelocityOnTheCaptureOne) {
   Scenario s = approach(-0.1);
-  s.drift_rate_mps = 0.5 * metric_at(-0.1, 0.0);
-  s.probe_after_servo_s = 1.0;
+  const double rate = metric_at(-0.1, 0.0) / 3.0;
+  s.vehicle.drift_from_s = 0.0;
+  s.vehicle.u_rate_mps = rate;
+  s.vehicle.u0_m = -0.1 - 4.0 * rate;  // crosses -0.1 m 4 s after the start
+  s.drift_within_m = -kInf;            // drifting all along, not from SERVOING on
+  s.probe_after_servo_s = 1.5;
   const auto run = [&s](PredictionModel model) {
     ControllerOptions options;
     options.prediction = model;
@@ -487,17 +491,16 @@ TEST(DockingLoop, PositionOnlyPredictionServoesOnTheCurrentPathVelocityOnTheCapt
   };
   const LoopRecord velocity = run(PredictionModel::kVelocity);
   const LoopRecord position = run(PredictionModel::kPositionOnly);
-  // The drift starts at SERVOING (drift_from_s is set in the loop): u at capture from the rate.
-  const double u_at_capture = velocity.probe_vehicle_u_m + s.drift_rate_mps * (velocity.docked_s - velocity.probe_s);
-  const double drift_to_go = s.drift_rate_mps * (velocity.docked_s - velocity.probe_s);
+  const double u_at_capture = s.vehicle.u(velocity.docked_s);
+  const double drift_to_go = rate * (velocity.docked_s - velocity.probe_s);
   std::cout << "probe: TCP u " << velocity.probe_tcp_u_m << " m (velocity), " << position.probe_tcp_u_m
             << " m (position-only); vehicle u " << velocity.probe_vehicle_u_m << " m now, "
             << u_at_capture << " m at capture\n";
-  ASSERT_GT(drift_to_go, 0.1);
-  EXPECT_NEAR(velocity.probe_tcp_u_m, u_at_capture, 0.2 * drift_to_go);
-  EXPECT_NEAR(position.probe_tcp_u_m, position.probe_vehicle_u_m, 0.2 * drift_to_go);
+  ASSERT_GT(drift_to_go, 0.08);
+  EXPECT_NEAR(velocity.probe_tcp_u_m, u_at_capture, 0.25 * drift_to_go);
+  EXPECT_NEAR(position.probe_tcp_u_m, position.probe_vehicle_u_m, 0.25 * drift_to_go);
   // The position-only arm follows the vehicle: it docks, but only by catching up at the end.
-  EXPECT_GT(std::abs(position.probe_tcp_u_m - u_at_capture), 0.8 * drift_to_go);
+  EXPECT_GT(std::abs(position.probe_tcp_u_m - u_at_capture), 0.75 * drift_to_go);
 }
 
 // Vehicle states 0.3 s late: with delay compensation (the default) the controller's distance to

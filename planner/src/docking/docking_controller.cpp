@@ -739,6 +739,15 @@ std::optional<PhaseEvent> DockingController::update_target(const solver::Approac
   std::optional<solver::DockingPose> pose = poses_.solve_fast(path, target_q_);
   if (!pose) pose = poses_.solve_fast(path, cmd_q_);
   if (!pose) {
+    // Far from where the arm is (a corner of Q), a few warm iterations may not converge where the
+    // analysis found a pose: start once more from the analysed pose of the nearest grid path.
+    const DirectionAnalysis& direction =
+        analysis_.directions[static_cast<std::size_t>(run_->direction_index)];
+    const GridPathAssessment a = assess_grid_path(direction, path.u(), path.v());
+    const int best = a.path_index >= 0 ? direction.best_pose[static_cast<std::size_t>(a.path_index)] : -1;
+    if (best >= 0) pose = poses_.solve_fast(path, direction.poses[static_cast<std::size_t>(best)].q);
+  }
+  if (!pose) {
     target_qd_.setZero();
     if (++ik_failures_ < options_.ik_failure_ticks) return std::nullopt;
     set_detail("path (u, v) = (%.3f, %.3f) m, %d ticks without a pose", path.u(), path.v(),
