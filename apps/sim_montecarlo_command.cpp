@@ -178,6 +178,9 @@ int montecarlo(const MonteCarloArgs& args) {
     if (s_max > s_min) g.window_end_s += (s_max - s_min) / scenario.path.approach_speed_mps;
   }
   g.crossing_s = 0.5 * (g.window_start_s + g.window_end_s);
+  // Every run lasts until the latest capture over Q, and a second more.
+  hardware::Scenario run_scenario = scenario;
+  run_scenario.duration_s = std::max(scenario.duration_s, g.window_end_s + 1.0);
   g.d_th_m = study.d_th_m;
   g.lateral_speed_margin = planner::docking::ControllerOptions{}.lateral_speed_margin;
   // One fix's noise near the grasp point: range noise along, bearing noise × range across.
@@ -188,9 +191,9 @@ int montecarlo(const MonteCarloArgs& args) {
   g.speed_margin_mps = args.noise_sigmas * (scenario.sensor.mode == hardware::SensorConfig::Mode::kDvlIns
                                                 ? scenario.sensor.velocity_noise_mps
                                                 : fix_sigma * scenario.sensor.rate_hz);
-  std::printf("servoing window %.2f-%.2f s (the drift crosses P at %.2f s); margins for the navigation's noise (%.1f sigma): "
+  std::printf("runs last %.1f s; servoing window %.2f-%.2f s (the drift crosses P at %.2f s); margins for the navigation's noise (%.1f sigma): "
               "position %.3f m, lateral speed %.3f m/s; controller margin %.0f %% of m(P); d_th %.3f m\n",
-              g.window_start_s, g.window_end_s, g.crossing_s, args.noise_sigmas, g.position_margin_m, g.speed_margin_mps,
+              run_scenario.duration_s, g.window_start_s, g.window_end_s, g.crossing_s, args.noise_sigmas, g.position_margin_m, g.speed_margin_mps,
               100.0 * g.lateral_speed_margin, g.d_th_m);
 
   std::filesystem::create_directories(args.out);
@@ -235,7 +238,7 @@ int montecarlo(const MonteCarloArgs& args) {
         o.seed_offset = static_cast<std::uint64_t>(total_runs + r);
         SimSummary s;
         try {
-          s = RunLabSimulation(scenario, model, study_file, o);
+          s = RunLabSimulation(run_scenario, model, study_file, o);
         } catch (const hardware::ConfigError&) {
           ++gantry;  // the drawn start lies beyond the gantry's axes: not a docking attempt
           --r;

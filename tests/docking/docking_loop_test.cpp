@@ -471,7 +471,7 @@ TEST(DockingLoop, BlendingTheInnovationSmoothsTheTrackingOfOneHertzFixes) {
 // Position-only prediction (the paper's servoing) puts the arm on the path the vehicle is on now;
 // the velocity-based prediction (the default) on the path it will be on at capture. A vehicle
 // drifting at a third of the metric all along (the filter knows the drift before SERVOING),
-// probed 1.5 s into SERVOING: the two differ by the drift over the time still to go.
+// probed 2 s into SERVOING: the two differ by the drift over the time still to go.
 TEST(DockingLoop, PositionOnlyPredictionServoesOnTheCurrentPathVelocityOnTheCaptureOne) {
   Scenario s = approach(-0.1);
   const double rate = metric_at(-0.1, 0.0) / 3.0;
@@ -479,10 +479,18 @@ TEST(DockingLoop, PositionOnlyPredictionServoesOnTheCurrentPathVelocityOnTheCapt
   s.vehicle.u_rate_mps = rate;
   s.vehicle.u0_m = -0.1 - 4.0 * rate;  // crosses -0.1 m 4 s after the start
   s.drift_within_m = -kInf;            // drifting all along, not from SERVOING on
-  s.probe_after_servo_s = 1.5;
+  s.probe_after_servo_s = 2.0;
   const auto run = [&s](PredictionModel model) {
     ControllerOptions options;
     options.prediction = model;
+    // The estimator told what this noiseless vehicle is (as the lab simulator tells it its sensor
+    // and vehicle): with the defaults' 5 cm/s velocity noise and agile-current process noise the
+    // drift would be extrapolated only ~1 s ahead (max_drift_std_m), not to capture.
+    options.estimator.velocity_std_mps = 0.01;
+    options.estimator.acceleration_psd = 1e-4;
+    // Position-only as the paper-like set-up runs it: its target moves with the vehicle, which the
+    // prediction filter would lag by its time constant.
+    if (model == PredictionModel::kPositionOnly) options.prediction_filter_s = 0.0;
     DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
     const LoopRecord r = run_loop(controller, s);
     EXPECT_EQ(r.final_phase, Phase::kDocked) << r.fallback_reason;
@@ -496,7 +504,7 @@ TEST(DockingLoop, PositionOnlyPredictionServoesOnTheCurrentPathVelocityOnTheCapt
   std::cout << "probe: TCP u " << velocity.probe_tcp_u_m << " m (velocity), " << position.probe_tcp_u_m
             << " m (position-only); vehicle u " << velocity.probe_vehicle_u_m << " m now, "
             << u_at_capture << " m at capture\n";
-  ASSERT_GT(drift_to_go, 0.08);
+  ASSERT_GT(drift_to_go, 0.06);
   EXPECT_NEAR(velocity.probe_tcp_u_m, u_at_capture, 0.25 * drift_to_go);
   EXPECT_NEAR(position.probe_tcp_u_m, position.probe_vehicle_u_m, 0.25 * drift_to_go);
   // The position-only arm follows the vehicle: it docks, but only by catching up at the end.
