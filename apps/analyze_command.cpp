@@ -7,15 +7,13 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "command.hpp"
 #include "dockplan/planner/analysis_cache.hpp"
-#include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/planner/cached_analysis.hpp"
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/study.hpp"
-#include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "model_paths.hpp"
 
@@ -42,19 +40,18 @@ int run_analyze(const AnalyzeArgs& args) {
   if (!args.quiet) options.progress = [](std::string_view line) { std::cerr << "analyze: " << line << "\n"; };
 
   const planner::AnalysisCache cache;
-  const std::string key = planner::analysis_cache_key(files, study, options);
-  if (!args.no_cache && cache.restore(key, args.out)) {
-    std::cerr << "analyze: reused the cached result " << key.substr(0, 16) << " from " << cache.root().string()
+  const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf);
+  planner::CachedAnalysisOutcome outcome;
+  planner::analyze_cached(chain, files, study, options, args.no_cache ? nullptr : &cache, args.out, &outcome);
+  if (outcome.restored) {
+    std::cerr << "analyze: reused the cached result " << outcome.key.substr(0, 16) << " from " << cache.root().string()
               << " (--no-cache recomputes)\n";
   } else {
-    const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf);
-    std::optional<solver::ClearanceModel> clearance;
-    if (study.collision_checking) clearance = solver::ClearanceModel::Load(chain, files.urdf);
-    planner::Analysis analysis = planner::analyze(chain, clearance ? &*clearance : nullptr, study, options);
-    analysis.model_sha256 = planner::file_sha256(files.urdf);
-    analysis.limits_sha256 = files.joint_limits.empty() ? "" : planner::file_sha256(files.joint_limits);
-    const auto names = planner::write_analysis_files(analysis, args.out);
-    if (!cache.store(key, args.out, names)) {
+    if (!outcome.rejected_entry.empty()) {
+      std::cerr << "analyze: warning: the cached result could not be used (" << outcome.rejected_entry
+                << "); recomputed\n";
+    }
+    if (!args.no_cache && !outcome.stored) {
       std::cerr << "analyze: warning: could not store the result in the cache " << cache.root().string() << "\n";
     }
   }

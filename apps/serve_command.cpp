@@ -16,11 +16,14 @@
 #include <optional>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "command.hpp"
 #include "dds_options.hpp"
 #include "dockplan/planner/analysis.hpp"
 #include "dockplan/planner/analysis_cache.hpp"
 #include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/planner/cached_analysis.hpp"
 #include "dockplan/planner/docking/docking_controller.hpp"
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/on_demand_planner.hpp"
@@ -62,46 +65,37 @@ planner::Analysis compute_analysis(const ServeArgs& args, const solver::Kinemati
   const planner::ModelFiles files = planner::find_model_files(args.model);
   planner::AnalysisOptions options;
   options.progress = progress;
-  const std::string key = planner::analysis_cache_key(files, study, options);
-  std::unique_ptr<planner::AnalysisCache> cache;
-  // A private scratch folder: restore() copies the cached files here, store() copies from here.
-  std::filesystem::path dir;
+  std::optional<planner::AnalysisCache> cache;
+  if (!args.cache.empty()) cache.emplace(args.cache);
+  // A private scratch folder for the result files: the service keeps only the Analysis.
+  const std::filesystem::path dir =
+      (cache ? cache->root() : std::filesystem::temp_directory_path()) / (".serve-" + std::to_string(::getpid()));
   struct RemoveDir {
     const std::filesystem::path& dir;
     ~RemoveDir() {
       std::error_code ignored;
-      if (!dir.empty()) std::filesystem::remove_all(dir, ignored);
+      std::filesystem::remove_all(dir, ignored);
     }
   } remove_dir{dir};
-  if (!args.cache.empty()) {
-    cache = std::make_unique<planner::AnalysisCache>(args.cache);
-    dir = std::filesystem::path(args.cache) / (".serve-" + std::to_string(::getpid()));
-    if (cache->restore(key, dir)) {
-      progress("analysis restored from the cache " + (cache->root() / key).string());
-      return planner::read_analysis_file(dir / "analysis.json");
-    }
-  }
   progress("analysing study '" + study.name + "' (" + std::to_string(study.directions.size()) +
            " directions) on model " + chain.model_name());
-  std::optional<solver::ClearanceModel> clearance;
-  if (study.collision_checking) {
-    clearance = solver::ClearanceModel::Load(chain, args.model, solver::ClearanceModel::default_srdf(args.model));
-  }
-  planner::Analysis analysis = planner::analyze(chain, clearance ? &*clearance : nullptr, study, options);
-  analysis.model_sha256 = planner::file_sha256(files.urdf);
-  if (!files.joint_limits.empty()) analysis.limits_sha256 = planner::file_sha256(files.joint_limits);
-  if (cache) {
-    const auto names = planner::write_analysis_files(analysis, dir);
-    progress(cache->store(key, dir, names) ? "analysis cached in " + (cache->root() / key).string()
-                                           : "warning: the cache could not be written");
+  planner::CachedAnalysisOutcome outcome;
+  planner::Analysis analysis =
+      planner::analyze_cached(chain, files, study, options, cache ? &*cache : nullptr, dir, &outcome);
+  if (outcome.restored) {
+    progress("analysis restored from the cache " + (cache->root() / outcome.key).string());
+  } else if (cache) {
+    if (!outcome.rejected_entry.empty()) {
+      progress("warning: the cached analysis could not be used (" + outcome.rejected_entry + "); recomputed");
+    }
+    progress(outcome.stored ? "analysis cached in " + (cache->root() / outcome.key).string()
+                            : "warning: the cache could not be written");
   }
   return analysis;
 }
 
 std::string on_demand_description(double bound_deg) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "up to %g deg from the study", bound_deg);
-  return buffer;
+  return fmt::format("up to {:g} deg from the study", bound_deg);
 }
 
 int serve(const ServeArgs& args) {
@@ -121,6 +115,8 @@ int serve(const ServeArgs& args) {
   const planner::Analysis analysis =
       args.analysis.empty() ? compute_analysis(args, chain) : planner::read_analysis_file(args.analysis);
   planner::check_analysis_model(analysis, planner::find_model_files(args.model));
+  // On-demand solves re-analyse with the analysis' study: it must suit this arm as a study file must.
+  if (!args.analysis.empty()) planner::check_study_reach(analysis.study, chain, args.analysis, "study.");
   planner::PlanLookupOptions lookup_options;
   lookup_options.max_direction_error_rad = args.max_direction_error_deg * std::numbers::pi / 180.0;
   planner::OnDemandOptions on_demand_options;

@@ -29,3 +29,5 @@ fi
 after=$(tx_packets)
 # Outside the namespace other processes may send; inside it, our tests cannot reach these counters.
 echo "test.sh: non-loopback tx packets during the suite: $((after - before))"
+# Every parser and DDS sample check under libFuzzer with ASan and UBSan, 20 s a target.
+./scripts/fuzz.sh 20

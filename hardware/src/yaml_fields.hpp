@@ -51,7 +51,12 @@ class YamlFields {
                   const std::set<std::string>& known) const {
     if (!map.IsMap()) fail(prefix.empty() ? "<top level>" : prefix, "must be a mapping");
     for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
+      // A key that is a list or a mapping (YAML's `? [a, b]`) names nothing.
+      if (!entry.first.IsScalar()) {
+        fail(prefix.empty() ? "<top level>" : prefix,
+             "the key at line " + std::to_string(entry.first.Mark().line + 1) + " is not a name");
+      }
+      const std::string key = entry.first.Scalar();
       if (!known.contains(key)) {
         std::string list;
         for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;

@@ -4,5 +4,6 @@ dockplan_test(solver_kinematics_test
     urdf_errors_test.cpp
     approach_geometry_test.cpp
     joint_distance_test.cpp
+    message_text_test.cpp
   DEPENDS dockplan::solver Ceres::ceres
   LABELS solver)

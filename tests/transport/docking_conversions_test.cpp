@@ -89,6 +89,33 @@ TEST(AuvStateConversionTest, RoundTripsEveryFieldAndABadStampBecomesNaN) {
   EXPECT_TRUE(std::isnan(out.stamp_s)) << "the controller's intake refuses and counts it";
 }
 
+TEST(CommandRequestTest, OneCheckNamesTheCommandByteAndTheDirection) {
+  namespace C = msg::CommandRequest_Constants;
+  msg::CommandRequest request;
+  transport::DockingCommand command;
+  request.command(C::START);
+  request.heading_rad(3.0);
+  request.pitch_rad(0.1);
+  ASSERT_EQ(transport::ToDockingCommand(request, &command), "");
+  EXPECT_EQ(command.kind, transport::DockingCommand::Kind::kStart);
+  ASSERT_TRUE(command.direction.has_value());
+  EXPECT_DOUBLE_EQ(command.direction->heading(), 3.0);
+  request.pitch_rad(std::nan(""));
+  EXPECT_EQ(transport::ToDockingCommand(request, &command).rfind("START pitch = nan", 0), 0u);
+  request.pitch_rad(0.0);
+  request.heading_rad(100.0);
+  EXPECT_EQ(transport::ToDockingCommand(request, &command).rfind("START heading = 100", 0), 0u);
+  request.command(C::ABORT);  // the angles of other commands are ignored
+  EXPECT_EQ(transport::ToDockingCommand(request, &command), "");
+  EXPECT_EQ(command.kind, transport::DockingCommand::Kind::kAbort);
+  EXPECT_FALSE(command.direction.has_value());
+  request.command(C::RESET);
+  EXPECT_EQ(transport::ToDockingCommand(request, &command), "");
+  EXPECT_EQ(command.kind, transport::DockingCommand::Kind::kReset);
+  request.command(9);
+  EXPECT_EQ(transport::ToDockingCommand(request, &command), "command = 9: not START (1), ABORT (2) or RESET (3)");
+}
+
 TEST(StampTest, SplitsSecondsAndNeverWritesAnInvalidNanosec) {
   const auto stamp = transport::ToStamp(10.999999999999);
   EXPECT_LT(stamp.nanosec(), 1'000'000'000u);

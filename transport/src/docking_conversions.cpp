@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "dockplan/msg/DockingStatus.h"
 #include "dockplan/transport/stamp.hpp"
@@ -100,6 +101,25 @@ std::string JointStateMapping::map(const sensor_msgs::msg::JointState& state,
     if (!state.velocity().empty()) sample->qd[index_[k]] = state.velocity()[k];
   }
   return "";
+}
+
+std::string ToDockingCommand(const msg::CommandRequest& request, DockingCommand* command) {
+  namespace C = msg::CommandRequest_Constants;
+  command->direction.reset();
+  switch (request.command()) {
+    case C::START:
+      try {
+        command->direction.emplace(request.heading_rad(), request.pitch_rad());
+      } catch (const std::invalid_argument& e) {
+        return std::string("START ") + e.what();
+      }
+      command->kind = DockingCommand::Kind::kStart;
+      return "";
+    case C::ABORT: command->kind = DockingCommand::Kind::kAbort; return "";
+    case C::RESET: command->kind = DockingCommand::Kind::kReset; return "";
+    default:
+      return "command = " + std::to_string(request.command()) + ": not START (1), ABORT (2) or RESET (3)";
+  }
 }
 
 void PrepareJointSetpoint(const std::vector<std::string>& names, msg::JointSetpoint* message) {

@@ -210,23 +210,21 @@ void DockingNode::on_joint_state(const sensor_msgs::msg::JointState& state) {
 
 void DockingNode::on_command(const msg::CommandRequest& request, msg::CommandReply& reply) {
   commands_.fetch_add(1, std::memory_order_relaxed);
-  namespace C = msg::CommandRequest_Constants;
   const double now_s = now();
   docking::CommandOutcome outcome;
-  switch (request.command()) {
-    case C::START:
-      try {
-        outcome = controller_.start(solver::ApproachDirection(request.heading_rad(), request.pitch_rad()), now_s);
-      } catch (const std::invalid_argument& e) {
-        outcome = {false, std::string("refused: START ") + e.what(), controller_.status().phase};
-      }
-      break;
-    case C::ABORT: outcome = controller_.abort(now_s); break;
-    case C::RESET: outcome = controller_.reset(now_s); break;
-    default:
-      outcome = {false, "refused: command = " + std::to_string(request.command()) +
-                            ": not START (1), ABORT (2) or RESET (3)",
-                 controller_.status().phase};
+  DockingCommand command;
+  if (const std::string error = ToDockingCommand(request, &command); !error.empty()) {
+    outcome = {false, "refused: " + error, controller_.status().phase};
+  } else if (command.kind == DockingCommand::Kind::kStart) {
+    try {
+      outcome = controller_.start(*command.direction, now_s);
+    } catch (const std::invalid_argument& e) {
+      outcome = {false, std::string("refused: START ") + e.what(), controller_.status().phase};
+    }
+  } else if (command.kind == DockingCommand::Kind::kAbort) {
+    outcome = controller_.abort(now_s);
+  } else {
+    outcome = controller_.reset(now_s);
   }
   if (!outcome.accepted && bad_joint_states_.load() > 0 && joint_states_received_.load() > 0) {
     // The controller saw no joint state because the wire refused them: say why.

@@ -5,6 +5,7 @@
 // Range checks of the values are the controller's (StateIntake); this checks what only the wire
 // can get wrong (sequence sizes, names, the stamp's nanosec).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "dockplan/msg/DockingStatus.h"
 #include "dockplan/msg/JointSetpoint.h"
 #include "dockplan/planner/docking/docking_controller.hpp"
+#include "dockplan/solver/kinematics/approach_geometry.hpp"
 #include "sensor_msgs/msg/JointState.h"
 
 namespace dockplan::transport {
@@ -43,6 +45,20 @@ class JointStateMapping {
   std::vector<int> index_;  // index_[k]: the chain joint of the message's k-th name, -1 unknown
   std::vector<std::string> last_order_;  // the message name order index_ was computed for
 };
+
+/// What a CommandRequest asks of the controller.
+struct DockingCommand {
+  enum class Kind { kStart, kAbort, kReset };
+  Kind kind = Kind::kAbort;
+  /// START's approach direction (heading_rad, pitch_rad); empty for ABORT and RESET.
+  std::optional<solver::ApproachDirection> direction;
+};
+
+/// CommandRequest → command: "" with *command set, or why the request cannot be carried out,
+/// naming the field and the value: a command byte that is not START, ABORT or RESET, or a START
+/// whose heading_rad / pitch_rad ApproachDirection refuses (non-finite, |heading| > 2π,
+/// |pitch| >= π/2). The one check of a command request.
+std::string ToDockingCommand(const msg::CommandRequest& request, DockingCommand* command);
 
 /// Prepares a setpoint message for a chain: names set and sequences sized once, so that
 /// FillJointSetpoint() copies values only (no allocation on the control thread).

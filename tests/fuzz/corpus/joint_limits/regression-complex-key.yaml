@@ -1,0 +1,3 @@
+joint_limits:
+  ? [j1, j2]
+  : {has_acceleration_limits: true, max_acceleration: 2}
