@@ -50,7 +50,7 @@ INSTANTIATE_TEST_SUITE_P(Targets, CorpusReplay,
                                            Case{"scenario", scenario},
                                            Case{"analysis_json", analysis_json},
                                            Case{"dds_samples", dds_samples}),
-                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<Case>& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace dockplan::fuzz
