@@ -11,6 +11,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "dockplan/hardware/command_gate.hpp"
+#include "dockplan/transport/checked_type.hpp"
 #include "dockplan/msg/AuvStatePubSubTypes.h"
 #include "dockplan/msg/CommandReplyPubSubTypes.h"
 #include "dockplan/msg/CommandRequestPubSubTypes.h"
@@ -48,7 +49,8 @@ const std::vector<hardware::AxisSpec>& gantry_axes() {
 
 template <typename PubSubType, typename Message>
 bool deserialize(const std::uint8_t* data, std::size_t size, Message* message) {
-  static PubSubType type;
+  // As dockplan's readers decode it: through CheckedType, which drops what fastcdr refuses.
+  static transport::CheckedType<PubSubType> type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);

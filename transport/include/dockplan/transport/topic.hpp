@@ -29,6 +29,7 @@
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/common/WriteParams.h>
 
+#include "dockplan/transport/checked_type.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/topic_qos.hpp"
 
@@ -93,7 +94,7 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
          std::function<void(const Guid&)> on_matched = {})
       : participant_(participant), on_matched_(std::move(on_matched)) {
     const std::string name(topic_name);
-    auto* topic = participant.topic(name, new PubSubType());
+    auto* topic = participant.topic(name, new CheckedType<PubSubType>());
     writer_ = participant.publisher()->create_datawriter(topic, WriterQos(topic_qos), this,
                                                          eprosima::fastdds::dds::StatusMask::
                                                              publication_matched());
@@ -150,7 +151,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
          Callback on_sample = {})
       : participant_(participant), on_sample_(std::move(on_sample)) {
     const std::string name(topic_name);
-    auto* topic = participant.topic(name, new PubSubType());
+    auto* topic = participant.topic(name, new CheckedType<PubSubType>());
     auto mask = eprosima::fastdds::dds::StatusMask::subscription_matched();
     mask << eprosima::fastdds::dds::StatusMask::liveliness_changed();
     if (on_sample_) mask << eprosima::fastdds::dds::StatusMask::data_available();
