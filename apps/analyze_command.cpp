@@ -17,13 +17,13 @@
 #include "dockplan/planner/study.hpp"
 #include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
 
 struct AnalyzeArgs {
-  std::string model = default_model();
+  ModelFlags model;
   std::string study = default_study("quick");
   std::string out = "dockplan-out";
   int threads = 0;
@@ -34,8 +34,12 @@ struct AnalyzeArgs {
 
 int run_analyze(const AnalyzeArgs& args) {
   const auto started = std::chrono::steady_clock::now();
-  const planner::Study study = planner::load_study(args.study);
-  const planner::ModelFiles files = planner::find_model_files(args.model);
+  planner::Study study = planner::load_study(args.study);
+  // The chain's links enter the study (and so the cache key) whether a flag or the study named them.
+  const solver::ChainOptions chain_options = args.model.chain_options(study.root_link, study.tip_link);
+  study.root_link = chain_options.root_link;
+  study.tip_link = chain_options.tip_link;
+  const planner::ModelFiles files = planner::find_model_files(args.model.model);
   planner::AnalysisOptions options;
   options.threads = args.threads;
   options.search.seed_spacing_m = args.seed_spacing_m;
@@ -47,9 +51,9 @@ int run_analyze(const AnalyzeArgs& args) {
     std::cerr << "analyze: reused the cached result " << key.substr(0, 16) << " from " << cache.root().string()
               << " (--no-cache recomputes)\n";
   } else {
-    const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf);
+    const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf, chain_options);
     std::optional<solver::ClearanceModel> clearance;
-    if (study.collision_checking) clearance = solver::ClearanceModel::Load(chain, files.urdf);
+    if (study.collision_checking) clearance = args.model.clearance(chain, "analyze");
     planner::Analysis analysis = planner::analyze(chain, clearance ? &*clearance : nullptr, study, options);
     analysis.model_sha256 = planner::file_sha256(files.urdf);
     analysis.limits_sha256 = files.joint_limits.empty() ? "" : planner::file_sha256(files.joint_limits);
@@ -72,7 +76,7 @@ Command add_analyze_command(CLI::App& app) {
   auto args = std::make_shared<AnalyzeArgs>();
   CLI::App* sub = app.add_subcommand(
       "analyze", "Dockability analysis of a study: metric, regions, optimal approach paths, figures");
-  sub->add_option("--model", args->model, "URDF file (limits and SRDF beside it)")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF file (limits and SRDF beside it)");
   sub->add_option("--study", args->study, "Study YAML")->capture_default_str();
   sub->add_option("--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Worker threads (0: every core); the result does not depend on it")

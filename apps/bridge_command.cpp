@@ -21,7 +21,7 @@
 #include "dockplan/hardware/simulated_gantry.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/transport/participant.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 #include "stop_signals.hpp"
 
 namespace dockplan::apps {
@@ -31,7 +31,7 @@ struct BridgeArgs {
   std::string device = "sim";
   std::string config;
   std::string preset;
-  std::string model = (models_dir() / "hitl_4dof.urdf").string();
+  ModelFlags model = ModelFlags::defaulting_to((models_dir() / "hitl_4dof.urdf").string());
   double rate_hz = 100.0;
   double watchdog_s = 0.1;
   bool gantry = false;
@@ -62,7 +62,7 @@ int bridge(const BridgeArgs& args) {
   if (!(args.watchdog_s > 0.0 && args.watchdog_s <= 10.0)) {
     throw std::invalid_argument("--watchdog = " + std::to_string(args.watchdog_s) + ": must be in (0, 10] s");
   }
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  const auto chain = args.model.chain();
   auto arm = make_arm(args, chain);
   std::unique_ptr<hardware::AxisDevice> gantry;
   if (args.gantry) {
@@ -151,7 +151,7 @@ Command add_bridge_command(CLI::App& app) {
   sub->add_option("--config", args->config,
                   "simulated-arm file: PID presets and actuator (default: models/hitl_4dof.pid.yaml)");
   sub->add_option("--preset", args->preset, "PID preset from --config (default: the file's `preset`)");
-  sub->add_option("--model", args->model, "URDF of the arm: joint names and limits")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm: joint names and limits");
   sub->add_option("--rate", args->rate_hz, "bridge cycle rate, Hz")->capture_default_str();
   sub->add_option("--watchdog", args->watchdog_s, "hold when no valid setpoint came for this long, s")
       ->capture_default_str();

@@ -22,7 +22,7 @@
 #include "command.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
 #include "latency_stats.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -31,7 +31,7 @@ using solver::JointVector;
 using Clock = std::chrono::steady_clock;
 
 struct BenchArgs {
-  std::string model = default_model();
+  ModelFlags model;
   int samples = 10000;
   unsigned seed = 1;
   bool json = false;
@@ -46,7 +46,7 @@ nlohmann::json grid_comparison(const solver::KinematicChain& chain, int stride) 
   solver::DockingPoseOptions options;
   const solver::DockingPoseSolver solver(chain, nullptr, options);
   const auto direction = solver::ApproachDirection::FromDegrees(180, 0);
-  const Eigen::Vector3d p_DR = chain.X_R_fixed("base_link").translation();
+  const Eigen::Vector3d p_DR = chain.X_R_fixed(reference_link_or_default(chain, {})).translation();
   int paths = 0, in_reach = 0, fewer = 0, ours_total = 0, ipopt_total = 0, more = 0;
   for (int i = -12; i <= 12; i += stride) {
     for (int j = -12; j <= 12; j += stride) {
@@ -130,7 +130,7 @@ std::vector<Target> make_targets(const solver::KinematicChain& chain, const Benc
                                  int* skipped_vertical) {
   std::mt19937_64 rng(args.seed);
   std::uniform_real_distribution<double> perturb(-0.05, 0.05);
-  const Eigen::Vector3d p_DR = chain.X_R_fixed("base_link").translation();
+  const Eigen::Vector3d p_DR = chain.X_R_fixed(reference_link_or_default(chain, {})).translation();
   std::vector<Target> targets;
   *skipped_vertical = 0;
   while (static_cast<int>(targets.size()) < args.samples) {
@@ -165,7 +165,7 @@ int run_bench(const BenchArgs& args) {
     throw std::invalid_argument("--samples must be >= 1 (0 only with --grid), got " +
                                 std::to_string(args.samples));
   }
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  const auto chain = args.model.chain();
   if (args.samples == 0) {
     const nlohmann::json grid = grid_comparison(chain, args.grid_stride);
     std::cout << grid.dump(2) << "\n";
@@ -274,7 +274,7 @@ int run_bench(const BenchArgs& args) {
 Command add_ik_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* sub = app.add_subcommand("ik-bench", "Docking-pose IK success and speed vs KDL");
-  sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm");
   sub->add_option("--samples", args->samples, "Random targets")->capture_default_str();
   sub->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   sub->add_flag("--grid", args->grid,

@@ -13,7 +13,7 @@
 #include "command.hpp"
 #include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -21,7 +21,8 @@ namespace {
 constexpr double kDegree = std::numbers::pi / 180.0;
 
 struct IkArgs {
-  std::string model = default_model();
+  ModelFlags model;
+  std::string reference_link;
   double heading_deg = 0.0;
   double pitch_deg = 0.0;
   double roll_deg = 0.0;
@@ -55,9 +56,16 @@ std::string reason_text(solver::NoPoseReason reason) {
 }
 
 int run_ik(const IkArgs& args) {
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  const auto chain = args.model.chain();
   std::optional<solver::ClearanceModel> clearance;
-  if (!args.no_collision) clearance = solver::ClearanceModel::Load(chain, args.model);
+  if (!args.no_collision) clearance = args.model.clearance(chain, "ik");
+  const std::string reference_link = reference_link_or_default(chain, args.reference_link);
+  Eigen::Vector3d p_DR;
+  try {
+    p_DR = chain.X_R_fixed(reference_link).translation();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--reference-link: ") + e.what());
+  }
   if (args.offset.size() != 2) throw std::invalid_argument("--offset takes two values: U V (m)");
   solver::DockingPoseOptions options;
   options.mode = args.mode == "axis" ? solver::OrientationMode::kAxis : solver::OrientationMode::kFull;
@@ -65,8 +73,7 @@ int run_ik(const IkArgs& args) {
   options.clearance_m = args.clearance_m;
   const solver::DockingPoseSolver solver(chain, clearance ? &*clearance : nullptr, options);
   const auto direction = solver::ApproachDirection::FromDegrees(args.heading_deg, args.pitch_deg);
-  const solver::ApproachPath path(direction, args.offset[0], args.offset[1],
-                                  chain.X_R_fixed("base_link").translation());
+  const solver::ApproachPath path(direction, args.offset[0], args.offset[1], p_DR);
   const solver::PathPoses result = solver.solve_all(path);
 
   if (args.json) {
@@ -81,14 +88,16 @@ int run_ik(const IkArgs& args) {
     }
     nlohmann::json out = {{"heading_deg", args.heading_deg}, {"pitch_deg", args.pitch_deg},
                           {"roll_deg", args.roll_deg},       {"offset_m", args.offset},
-                          {"mode", args.mode},               {"poses", poses}};
+                          {"mode", args.mode},               {"reference_link", reference_link},
+                          {"poses", poses}};
     if (result.poses.empty()) out["reason"] = std::string(solver::to_string(result.reason));
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("path heading %.2f deg, pitch %.2f deg, roll %.2f deg, offset (%.3f, %.3f) m, mode %s\n",
+  std::printf("path heading %.2f deg, pitch %.2f deg, roll %.2f deg, offset (%.3f, %.3f) m, mode %s, "
+              "reference link %s\n",
               args.heading_deg, args.pitch_deg, args.roll_deg, args.offset[0], args.offset[1],
-              args.mode.c_str());
+              args.mode.c_str(), reference_link.c_str());
   if (result.poses.empty()) {
     std::printf("no docking pose: %s\n", reason_text(result.reason).c_str());
     return 0;
@@ -109,7 +118,9 @@ int run_ik(const IkArgs& args) {
 Command add_ik_command(CLI::App& app) {
   auto args = std::make_shared<IkArgs>();
   CLI::App* sub = app.add_subcommand("ik", "Every docking pose of one approach path");
-  sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm (limits and SRDF beside it)");
+  sub->add_option("--reference-link", args->reference_link,
+                  "Link whose origin is the DS reference point (default: base_link, else the chain's root)");
   sub->add_option("--heading", args->heading_deg, "Approach heading, deg (180 = head-on)")->required();
   sub->add_option("--pitch", args->pitch_deg, "Approach pitch, deg (> 0 ascends), within (-90, 90)")
       ->required();

@@ -31,6 +31,7 @@
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/transport/docking_node.hpp"
 #include "dockplan/transport/topic.hpp"
+#include "model_flags.hpp"
 #include "model_paths.hpp"
 
 namespace dockplan::apps {
@@ -118,12 +119,14 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
                                 std::to_string(options.control_rate_hz) + " Hz");
   }
 
-  const auto chain = solver::KinematicChain::FromUrdfFile(model);
-  const planner::Study study = planner::load_study(study_file);
+  planner::Study study = planner::load_study(study_file);
+  const ModelFlags flags{model.string(), options.root_link, options.tip_link, options.package_paths};
+  const solver::ChainOptions chain_options = flags.chain_options(study.root_link, study.tip_link);
+  study.root_link = chain_options.root_link;
+  study.tip_link = chain_options.tip_link;
+  const auto chain = solver::KinematicChain::FromUrdfFile(model, chain_options);
   std::optional<solver::ClearanceModel> clearance;
-  if (study.collision_checking) {
-    clearance = solver::ClearanceModel::Load(chain, model, solver::ClearanceModel::default_srdf(model));
-  }
+  if (study.collision_checking) clearance = flags.clearance(chain, "sim");
   const planner::Analysis analysis = load_analysis(chain, clearance ? &*clearance : nullptr, study, model);
   const Eigen::Vector3d ref =
       scenario.reference_point_m.value_or(chain.X_R_fixed(study.reference_link).translation());

@@ -17,6 +17,11 @@ namespace dockplan::apps {
 
 /// How to run a scenario; defaults in brackets.
 struct SimOptions {
+  /// The chain's root and tip links ["": the study's root_link / tip_link, else the URDF's] and
+  /// the mesh folders (see ModelFlags).
+  std::string root_link;
+  std::string tip_link;
+  std::vector<std::string> package_paths;
   /// Simulated-arm file (PID presets, actuator) ["": models/hitl_4dof.pid.yaml].
   std::string arm_config;
   std::string preset;               ///< PID preset ["": the file's]

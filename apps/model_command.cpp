@@ -12,14 +12,13 @@
 #include "command.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/solver/kinematics/reach.hpp"
+#include "model_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
 
 struct ModelArgs {
-  std::string urdf;
-  std::string root;
-  std::string tip;
+  ModelFlags model;
   bool json = false;
 };
 
@@ -32,7 +31,7 @@ Eigen::Vector3d rpy_of(const Eigen::Matrix3d& R) {
   return {std::atan2(R(2, 1), R(2, 2)) + 0.0, pitch + 0.0, std::atan2(R(1, 0), R(0, 0)) + 0.0};
 }
 
-// A limit for JSON: a number, or null for the open ends of a continuous joint.
+// A limit for JSON: a number, or null for the open ends of a continuous joint and a limit not given.
 nlohmann::json limit(double value) { return std::isfinite(value) ? nlohmann::json(value) : nullptr; }
 
 nlohmann::json to_json(const solver::KinematicChain& chain, double reach_m,
@@ -45,7 +44,7 @@ nlohmann::json to_json(const solver::KinematicChain& chain, double reach_m,
                       {"lower", limit(j.limits.lower)},
                       {"upper", limit(j.limits.upper)},
                       {"velocity", j.limits.velocity},
-                      {"acceleration", j.limits.acceleration}});
+                      {"acceleration", limit(j.limits.acceleration)}});
   }
   const Eigen::Quaterniond quaternion(X_RT.linear());
   const Eigen::Vector3d rpy = rpy_of(X_RT.linear());
@@ -55,6 +54,7 @@ nlohmann::json to_json(const solver::KinematicChain& chain, double reach_m,
           {"dof", chain.dof()},
           {"joints", joints},
           {"reach_m", reach_m},
+          {"limits_file", chain.limits_file().empty() ? nlohmann::json(nullptr) : nlohmann::json(chain.limits_file().string())},
           {"tcp_at_zero",
            {{"position_m", vec(X_RT.translation())},
             {"rpy_rad", vec(rpy)},
@@ -62,6 +62,7 @@ nlohmann::json to_json(const solver::KinematicChain& chain, double reach_m,
 }
 
 std::string fixed(double value, int decimals) {
+  if (std::isnan(value)) return "-";
   if (!std::isfinite(value)) return value > 0 ? "inf" : "-inf";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
@@ -83,6 +84,13 @@ void print_text(const solver::KinematicChain& chain, const std::string& urdf, do
                 fixed(j.limits.velocity, 3).c_str(), fixed(j.limits.acceleration, 3).c_str());
   }
   std::printf("  units: rad, rad/s, rad/s^2 (m, m/s, m/s^2 for prismatic joints)\n");
+  if (chain.limits_file().empty()) {
+    std::printf("limits: from the URDF; no joint_limits.yaml beside it, so no acceleration limits "
+                "(motion and the acceleration-aware metric need them)\n");
+  } else {
+    std::printf("limits: %s over the URDF's%s\n", chain.limits_file().string().c_str(),
+                chain.has_acceleration_limits() ? "" : "; '-': no acceleration limit (motion needs one)");
+  }
   std::printf("reach: %.3f m (largest distance from the %s axis to the TCP)\n", reach_m,
               chain.joint(0).name.c_str());
   const Eigen::Vector3d p = X_RT.translation();
@@ -96,20 +104,18 @@ void print_text(const solver::KinematicChain& chain, const std::string& urdf, do
 Command add_model_command(CLI::App& app) {
   auto args = std::make_shared<ModelArgs>();
   CLI::App* sub = app.add_subcommand("model", "Show a URDF chain: joints, limits, reach, TCP at zero");
-  sub->add_option("MODEL", args->urdf, "URDF file (limits file beside it: <stem>.joint_limits.yaml)")
+  sub->add_option("MODEL", args->model.model, "URDF file (limits file beside it: <stem>.joint_limits.yaml)")
       ->required();
-  sub->add_option("--root", args->root, "Root link (default: the URDF's root link)");
-  sub->add_option("--tip", args->tip, "Tip link (default: the only leaf below the root)");
+  add_model_flags(sub, &args->model, "", false);
   sub->add_flag("--json", args->json, "Print JSON instead of text");
   return {sub, [args]() {
-            const auto chain = solver::KinematicChain::FromUrdfFile(
-                args->urdf, {.root_link = args->root, .tip_link = args->tip, .joint_limits_yaml = {}});
+            const auto chain = args->model.chain();
             const double reach_m = solver::reach(chain);
             const Eigen::Isometry3d X_RT = chain.X_RT(solver::JointVector::Zero(chain.dof()));
             if (args->json) {
               std::cout << to_json(chain, reach_m, X_RT).dump(2) << "\n";
             } else {
-              print_text(chain, args->urdf, reach_m, X_RT);
+              print_text(chain, args->model.model, reach_m, X_RT);
             }
             return 0;
           }};

@@ -21,14 +21,14 @@
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "dockplan/solver/motion/time_optimal_motion.hpp"
 #include "latency_stats.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 #include "transcription_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
 
 struct BenchArgs {
-  std::string model = default_model();
+  ModelFlags model;
   int cases = 1000;
   int interception_cases = 100;
   TranscriptionFlags transcription;
@@ -201,7 +201,7 @@ double min_of(const std::vector<double>& v) {
 int run(const BenchArgs& args) {
   if (args.cases < 1) throw std::invalid_argument("--cases must be >= 1");
   if (args.interception_cases < 0) throw std::invalid_argument("--interception-cases must be >= 0");
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  const auto chain = args.model.chain();
   const solver::MotionLimits limits = solver::MotionLimits::FromChain(chain);
   const PointToPoint p2p = bench_point_to_point(args, limits);
   const Interception icp = bench_interception(args, chain, limits);
@@ -277,7 +277,7 @@ Command add_motion_bench_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "motion-bench", "Measure time-optimal motion: gap to the analytic profile, solve times, "
                       "interception accuracy (Release build, one thread)");
-  sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm");
   sub->add_option("--cases", args->cases,
                   "Random point-to-point cases (rest to rest unless --v0-fraction)")
       ->capture_default_str();

@@ -18,7 +18,7 @@
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "dockplan/solver/motion/time_optimal_motion.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 #include "transcription_flags.hpp"
 
 namespace dockplan::apps {
@@ -27,7 +27,7 @@ namespace {
 constexpr double kDegree = std::numbers::pi / 180.0;
 
 struct MotionArgs {
-  std::string model = default_model();
+  ModelFlags model;
   std::vector<double> from, to, v0, jerk;
   bool radians = false;
   TranscriptionFlags transcription;
@@ -97,7 +97,7 @@ nlohmann::json limits_json(const solver::LimitCheck& check) {
 }
 
 int run(const MotionArgs& args) {
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model);
+  const auto chain = args.model.chain();
   solver::MotionInput input;
   input.q0 = to_si(args.from, chain, args.radians, "--from");
   input.qf = to_si(args.to, chain, args.radians, "--to");
@@ -164,7 +164,7 @@ Command add_motion_command(CLI::App& app) {
   auto args = std::make_shared<MotionArgs>();
   CLI::App* sub = app.add_subcommand(
       "motion", "Time-optimal joint motion: analytic synchronized profile vs Ipopt transcription");
-  sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm");
   sub->add_option("--from", args->from, "Start joint positions, deg (m for prismatic joints)")
       ->required();
   sub->add_option("--to", args->to, "Target joint positions, deg (m for prismatic joints)")

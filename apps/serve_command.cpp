@@ -31,14 +31,14 @@
 #include "dockplan/transport/docking_node.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 #include "stop_signals.hpp"
 
 namespace dockplan::apps {
 namespace {
 
 struct ServeArgs {
-  std::string model = default_model();
+  ModelFlags model;
   std::string study = default_study("quick");
   std::string cache;
   std::string analysis;
@@ -57,9 +57,9 @@ struct ServeArgs {
 
 void progress(std::string_view line) { std::cerr << "dockplan serve: " << line << "\n"; }
 
-planner::Analysis compute_analysis(const ServeArgs& args, const solver::KinematicChain& chain) {
-  const planner::Study study = planner::load_study(args.study);
-  const planner::ModelFiles files = planner::find_model_files(args.model);
+planner::Analysis compute_analysis(const ServeArgs& args, const solver::KinematicChain& chain,
+                                   const planner::Study& study) {
+  const planner::ModelFiles files = planner::find_model_files(args.model.model);
   planner::AnalysisOptions options;
   options.progress = progress;
   const std::string key = planner::analysis_cache_key(files, study, options);
@@ -84,9 +84,7 @@ planner::Analysis compute_analysis(const ServeArgs& args, const solver::Kinemati
   progress("analysing study '" + study.name + "' (" + std::to_string(study.directions.size()) +
            " directions) on model " + chain.model_name());
   std::optional<solver::ClearanceModel> clearance;
-  if (study.collision_checking) {
-    clearance = solver::ClearanceModel::Load(chain, args.model, solver::ClearanceModel::default_srdf(args.model));
-  }
+  if (study.collision_checking) clearance = args.model.clearance(chain, "serve");
   planner::Analysis analysis = planner::analyze(chain, clearance ? &*clearance : nullptr, study, options);
   analysis.model_sha256 = planner::file_sha256(files.urdf);
   if (!files.joint_limits.empty()) analysis.limits_sha256 = planner::file_sha256(files.joint_limits);
@@ -117,10 +115,23 @@ int serve(const ServeArgs& args) {
   if (args.on_demand_cache < 1) {
     throw std::invalid_argument("--on-demand-cache = " + std::to_string(args.on_demand_cache) + ": must be >= 1");
   }
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model, {});
-  const planner::Analysis analysis =
-      args.analysis.empty() ? compute_analysis(args, chain) : planner::read_analysis_file(args.analysis);
-  planner::check_analysis_model(analysis, planner::find_model_files(args.model));
+  // The chain's root and tip: the flags, or what the study (or the served analysis' study) names.
+  std::optional<planner::Study> study;
+  std::optional<planner::Analysis> served;
+  if (args.analysis.empty()) {
+    study = planner::load_study(args.study);
+  } else {
+    served = planner::read_analysis_file(args.analysis);
+  }
+  const planner::Study& chain_study = study ? *study : served->study;
+  const solver::ChainOptions chain_options = args.model.chain_options(chain_study.root_link, chain_study.tip_link);
+  const auto chain = solver::KinematicChain::FromUrdfFile(args.model.model, chain_options);
+  if (study) {
+    study->root_link = chain_options.root_link;
+    study->tip_link = chain_options.tip_link;
+  }
+  const planner::Analysis analysis = study ? compute_analysis(args, chain, *study) : std::move(*served);
+  planner::check_analysis_model(analysis, planner::find_model_files(args.model.model));
   planner::PlanLookupOptions lookup_options;
   lookup_options.max_direction_error_rad = args.max_direction_error_deg * std::numbers::pi / 180.0;
   planner::OnDemandOptions on_demand_options;
@@ -142,7 +153,7 @@ int serve(const ServeArgs& args) {
   std::optional<solver::ClearanceModel> clearance;
   if (analysis.study.collision_checking && !args.fixed_reply &&
       (on_demand_options.bound_rad > 0.0 || controller_on)) {
-    clearance = solver::ClearanceModel::Load(chain, args.model, solver::ClearanceModel::default_srdf(args.model));
+    clearance = args.model.clearance(chain, "serve");
   }
 
   sigset_t signals = block_stop_signals();
@@ -205,8 +216,7 @@ int serve(const ServeArgs& args) {
 Command add_serve_command(CLI::App& app) {
   auto args = std::make_shared<ServeArgs>();
   CLI::App* sub = app.add_subcommand("serve", "Answer plan requests over DDS (loopback by default)");
-  sub->add_option("--model", args->model, "URDF of the arm (limits: <stem>.joint_limits.yaml)")
-      ->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm (limits: <stem>.joint_limits.yaml)");
   sub->add_option("--study", args->study, "study YAML to analyse at start")->capture_default_str();
   sub->add_option("--cache", args->cache,
                   "cache folder: reuse the analysis of the same model and study");

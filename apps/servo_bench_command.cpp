@@ -33,7 +33,7 @@
 #include "dockplan/transport/stamp.hpp"
 #include "dockplan/transport/topic.hpp"
 #include "latency_stats.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 #include "scripted_vehicle.hpp"
 
 namespace dockplan::apps {
@@ -42,7 +42,7 @@ namespace {
 namespace docking = planner::docking;
 
 struct ServoBenchArgs {
-  std::string model = default_model();
+  ModelFlags model;
   std::string study = default_study("quick");
   double heading_deg = 180.0;
   double pitch_deg = 0.0;
@@ -229,7 +229,7 @@ int run(const ServoBenchArgs& args) {
     throw std::invalid_argument("--dds-seconds = " + std::to_string(args.dds_seconds) + ": must be in [0.5, 600]");
   }
   const auto direction = solver::ApproachDirection::FromDegrees(args.heading_deg, args.pitch_deg);
-  Setup setup{solver::KinematicChain::FromUrdfFile(args.model, {}), {}};
+  Setup setup{args.model.chain(), {}};
   const planner::Study study = planner::load_study(args.study);
   std::fprintf(stderr, "servo-bench: analysing study '%s' on %s\n", study.name.c_str(), setup.chain.model_name().c_str());
   setup.analysis = planner::analyze(setup.chain, nullptr, study, {});
@@ -284,7 +284,7 @@ int run(const ServoBenchArgs& args) {
 Command add_servo_bench_command(CLI::App& app) {
   auto args = std::make_shared<ServoBenchArgs>();
   CLI::App* sub = app.add_subcommand("servo-bench", "Time the docking controller's tick and its setpoint stream over DDS");
-  sub->add_option("--model", args->model, "URDF of the arm")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm");
   sub->add_option("--study", args->study, "study analysed for the controller")->capture_default_str();
   sub->add_option("--heading", args->heading_deg, "approach direction's heading, deg")->capture_default_str();
   sub->add_option("--pitch", args->pitch_deg, "approach direction's pitch, deg")->capture_default_str();

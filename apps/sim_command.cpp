@@ -13,7 +13,7 @@
 #include "dds_options.hpp"
 #include "dockplan/hardware/scenario.hpp"
 #include "lab_simulation.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -23,7 +23,7 @@ struct SimArgs {
   std::string out = "dockplan-sim";
   bool json = false;
   std::string realtime = "off";
-  std::string model = (models_dir() / "hitl_4dof.urdf").string();
+  ModelFlags model = ModelFlags::defaulting_to((models_dir() / "hitl_4dof.urdf").string());
   std::string study = default_study("hitl");
   std::string arm_config;
   std::string preset;
@@ -48,7 +48,10 @@ int sim(const SimArgs& args) {
   options.watchdog_s = args.watchdog_s;
   options.zero_order_hold = args.zero_order_hold;
   const hardware::Scenario scenario = hardware::LoadScenario(args.scenario);
-  const SimSummary summary = RunLabSimulation(scenario, args.model, args.study, options);
+  options.root_link = args.model.root;
+  options.tip_link = args.model.tip;
+  options.package_paths = args.model.package_paths;
+  const SimSummary summary = RunLabSimulation(scenario, args.model.model, args.study, options);
   WriteSimOutputs(summary, args.out);
   if (args.json) {
     std::cout << SummaryJson(summary) << "\n";
@@ -79,7 +82,7 @@ Command add_sim_command(CLI::App& app) {
   sub->add_flag("--json", args->json, "print summary.json on stdout");
   sub->add_option("--realtime", args->realtime, "on: keep wall time (HITL); off: as fast as DDS allows")
       ->capture_default_str();
-  sub->add_option("--model", args->model, "URDF when the scenario names none")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF when the scenario names none");
   sub->add_option("--study", args->study, "study when the scenario names none")->capture_default_str();
   sub->add_option("--arm-config", args->arm_config, "simulated-arm file (default: models/hitl_4dof.pid.yaml)");
   sub->add_option("--preset", args->preset, "PID preset (default: the arm file's)");

@@ -27,7 +27,7 @@
 #include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 #include "lab_simulation.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
@@ -39,6 +39,7 @@ struct MonteCarloArgs {
   double drift_centre_s = 5.5;
   double window_s = 2.5;
   std::string out = "dockplan-montecarlo";
+  ModelFlags model;  // --root, --tip, --package-path; the URDF is the scenario's
   DdsFlags dds;
 };
 
@@ -70,10 +71,14 @@ int montecarlo(const MonteCarloArgs& args) {
   const hardware::Scenario scenario = hardware::LoadScenario(args.scenario);
   const std::filesystem::path model = scenario.model.empty() ? std::filesystem::path(default_model()) : scenario.model;
   const std::filesystem::path study_file = scenario.study.empty() ? std::filesystem::path(default_study("hitl")) : scenario.study;
-  const auto chain = solver::KinematicChain::FromUrdfFile(model);
-  const planner::Study study = planner::load_study(study_file);
+  planner::Study study = planner::load_study(study_file);
+  const ModelFlags flags{model.string(), args.model.root, args.model.tip, args.model.package_paths};
+  const solver::ChainOptions chain_options = flags.chain_options(study.root_link, study.tip_link);
+  study.root_link = chain_options.root_link;
+  study.tip_link = chain_options.tip_link;
+  const auto chain = solver::KinematicChain::FromUrdfFile(model, chain_options);
   std::optional<solver::ClearanceModel> clearance;
-  if (study.collision_checking) clearance = solver::ClearanceModel::Load(chain, model, solver::ClearanceModel::default_srdf(model));
+  if (study.collision_checking) clearance = flags.clearance(chain, "sim-montecarlo");
   std::filesystem::create_directories(args.out);
   std::ofstream csv(std::filesystem::path(args.out) / "montecarlo.csv");
   csv << "metric,class,u_m,v_m,metric_mps,lateral_velocity_mps,docked,phase,reason\n";
@@ -106,6 +111,9 @@ int montecarlo(const MonteCarloArgs& args) {
         o.crossing_u_m = p.u;
         o.crossing_v_m = p.v;
         o.seed_offset = static_cast<std::uint64_t>(r);
+        o.root_link = args.model.root;
+        o.tip_link = args.model.tip;
+        o.package_paths = args.model.package_paths;
         SimSummary s;
         try {
           s = RunLabSimulation(scenario, model, study_file, o);
@@ -154,6 +162,7 @@ Command add_sim_montecarlo_command(CLI::App& app) {
                   "(caps the lateral speed at d_th / window)")
       ->capture_default_str();
   sub->add_option("--out", args->out, "output folder: montecarlo.csv")->capture_default_str();
+  add_model_flags(sub, &args->model, "", false);
   add_dds_flags(sub, &args->dds);
   return {sub, [args]() { return montecarlo(*args); }};
 }

@@ -26,7 +26,7 @@
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/stamp.hpp"
 #include "dockplan/transport/topic.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 #include "scripted_vehicle.hpp"
 #include "stop_signals.hpp"
 
@@ -34,7 +34,7 @@ namespace dockplan::apps {
 namespace {
 
 struct VehicleArgs {
-  std::string model = default_model();
+  ModelFlags model;
   std::string reference_link = "base_link";
   double heading_deg = 180.0;
   double pitch_deg = 0.0;
@@ -75,7 +75,7 @@ void check(const VehicleArgs& a) {
 int run(const VehicleArgs& args) {
   check(args);
   const auto direction = solver::ApproachDirection::FromDegrees(args.heading_deg, args.pitch_deg);
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model, {});
+  const auto chain = args.model.chain();
   const Eigen::Vector3d p_DR = chain.X_R_fixed(args.reference_link).translation();
   const transport::ParticipantOptions dds = args.dds.options();
 
@@ -123,7 +123,7 @@ Command add_vehicle_command(CLI::App& app) {
   auto args = std::make_shared<VehicleArgs>();
   CLI::App* sub = app.add_subcommand(
       "vehicle", "Publish a scripted vehicle's AuvState (straight path, constant drift) for trying the docking service");
-  sub->add_option("--model", args->model, "URDF of the arm (its reference link places the paths)")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm (its reference link places the paths)");
   sub->add_option("--reference-link", args->reference_link, "link whose origin is the DS reference point")
       ->capture_default_str();
   sub->add_option("--heading", args->heading_deg, "approach direction's heading, deg")->capture_default_str();

@@ -9,6 +9,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
 find_package(fcl REQUIRED)
+# Collision meshes (STL, DAE, OBJ) for FCL BVH models.
+find_package(assimp 5 REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(fastcdr REQUIRED)

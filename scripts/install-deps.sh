@@ -8,7 +8,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libceres-dev coinor-libipopt-dev
-  liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev liborocos-kdl-dev
+  liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev libassimp-dev liborocos-kdl-dev
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   cyclonedds-dev cyclonedds-tools
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev

@@ -8,5 +8,6 @@ dockplan_module(solver
     Ceres::ceres
     dockplan::ipopt
     fcl
+    assimp::assimp
     tinyxml2::tinyxml2
     yaml-cpp)

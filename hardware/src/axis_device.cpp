@@ -9,6 +9,7 @@
 namespace dockplan::hardware {
 
 std::vector<AxisSpec> ArmAxes(const solver::KinematicChain& chain) {
+  chain.require_acceleration_limits("the arm's device (its setpoint gate)");
   std::vector<AxisSpec> axes;
   for (const auto& joint : chain.joints()) {
     axes.push_back({joint.name, joint.limits.lower, joint.limits.upper, joint.limits.velocity,

@@ -146,7 +146,9 @@ nlohmann::json study_to_json(const Study& study) {
           {"vehicle_roll_rad", study.vehicle_roll_rad},
           {"branch_policy", std::string(to_string(study.branch_policy))},
           {"acceleration_aware", study.acceleration_aware},
-          {"reference_link", study.reference_link}};
+          {"reference_link", study.reference_link},
+          {"root_link", study.root_link},
+          {"tip_link", study.tip_link}};
 }
 
 nlohmann::json pose_search_to_json(const PoseSearch& search) {

@@ -223,6 +223,9 @@ class Reader {
     study.branch_policy = policy == "best" ? BranchPolicy::kBest : BranchPolicy::kContinuity;
     study.acceleration_aware = get<bool>(s, "acceleration_aware", where);
     study.reference_link = get<std::string>(s, "reference_link", where);
+    // Written since the chain's links became study keys; older files name none (the defaults).
+    if (s.contains("root_link")) study.root_link = get<std::string>(s, "root_link", where);
+    if (s.contains("tip_link")) study.tip_link = get<std::string>(s, "tip_link", where);
     // The study lists its directions in rad; each entry of directions[] has them in degrees as
     // the study file gave them, which is what Study keeps. They must agree.
     const json& listed = at(s, "directions", where);

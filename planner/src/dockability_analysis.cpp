@@ -67,16 +67,32 @@ class JointDistance {
   std::vector<bool> wraps_;
 };
 
+// The DS reference point, with the study key to change when the link is not there.
+Eigen::Vector3d reference_point(const solver::KinematicChain& chain, const Study& study) {
+  try {
+    return chain.X_R_fixed(study.reference_link).translation();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("study reference_link: '" + study.reference_link + "': " + e.what() +
+                                "; set reference_link in the study to one of them");
+  }
+}
+
+// Acceleration limits are needed only by the acceleration-aware metric.
+const solver::KinematicChain& checked(const solver::KinematicChain& chain, const Study& study) {
+  if (study.acceleration_aware) chain.require_acceleration_limits("the study's acceleration_aware metric");
+  return chain;
+}
+
 class Analyzer {
  public:
   Analyzer(const solver::KinematicChain& chain, const solver::ClearanceModel* clearance,
            const Study& study, const AnalysisOptions& options)
-      : chain_(chain),
+      : chain_(checked(chain, study)),
         study_(study),
         options_(options),
         solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study, options)),
         distance_(chain),
-        p_DR_(chain.X_R_fixed(study.reference_link).translation()),
+        p_DR_(reference_point(chain, study)),
         origin_(chain.joint(0).X_PJ.translation()),
         reach_(solver::reach_upper_bound(chain)),
         started_(std::chrono::steady_clock::now()) {

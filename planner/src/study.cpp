@@ -158,7 +158,7 @@ Study parse_study(const std::string& yaml_text, const std::string& origin) {
   reader.check_keys(root, "",
                     {"name", "directions", "grid", "d_th_m", "v_th_mps", "orientation_mode",
                      "collision_checking", "clearance_m", "vehicle_roll_deg", "branch_policy",
-                     "acceleration_aware", "reference_link"});
+                     "acceleration_aware", "reference_link", "root_link", "tip_link"});
   Study study;
   study.name = reader.text_or(root["name"], "name", "");
 
@@ -218,6 +218,8 @@ Study parse_study(const std::string& yaml_text, const std::string& origin) {
   study.acceleration_aware = reader.boolean_or(root["acceleration_aware"], "acceleration_aware", false);
   study.reference_link = reader.text_or(root["reference_link"], "reference_link", "base_link");
   if (study.reference_link.empty()) reader.fail("reference_link", "must not be empty");
+  study.root_link = reader.text_or(root["root_link"], "root_link", "");
+  study.tip_link = reader.text_or(root["tip_link"], "tip_link", "");
   return study;
 }
 

@@ -116,7 +116,7 @@ TEST(AllowedCollisions, BadSrdfsGetErrorsNamingFileAndElement) {
             std::string::npos);
 }
 
-TEST(AllowedCollisions, UnsupportedGeometryIsRejected) {
+TEST(AllowedCollisions, BadGeometryIsRejectedAndMissingMeshesApproximated) {
   const auto dir = scratch_model_dir();
   const auto urdf = dir / "reference_5dof.urdf";
   std::string text = read_text(urdf);
@@ -130,9 +130,16 @@ TEST(AllowedCollisions, UnsupportedGeometryIsRejected) {
                "<collision>\n      <origin xyz=\"0 0 0\"/>\n"
                "      <geometry><mesh filename=\"gripper.stl\"/></geometry>");
   write_text(urdf, mesh);
+  // Not found: the gripper becomes its bounding capsule, with a warning naming it.
+  const ClearanceModel approximated = ClearanceModel::Load(KinematicChain::FromUrdfFile(urdf), urdf);
+  ASSERT_EQ(approximated.warnings().size(), 1u);
+  EXPECT_NE(approximated.warnings()[0].find("link 'gripper'"), std::string::npos) << approximated.warnings()[0];
+  EXPECT_NE(approximated.warnings()[0].find("gripper.stl"), std::string::npos) << approximated.warnings()[0];
+  // Found but not a mesh: an error naming the file and the link.
+  write_text(dir / "gripper.stl", "this is not a mesh\n");
   std::string error = load_error(urdf);
+  EXPECT_NE(error.find("gripper.stl"), std::string::npos) << error;
   EXPECT_NE(error.find("link 'gripper'"), std::string::npos) << error;
-  EXPECT_NE(error.find("<mesh> is not supported"), std::string::npos) << error;
 
   std::string flat = text;
   flat.replace(at, gripper_collision.size(),

@@ -33,3 +33,33 @@ dockplan_cli_test(ik_vertical_pitch_message ARGS ik --heading 180 --pitch 90 --o
   PASS "pitch_deg = 90")
 dockplan_cli_test(ik_bench_keys ARGS ik-bench --samples 20 --json
   PASS "\"kdl_median_us\".*\"median_us_warm\".*\"success_rate_cold\"")
+
+# A URDF as a vendor publishes it (tests/data/vendor): several leaves, limits only in a ROS 2
+# MoveIt parameter file, meshes under a package folder, no link called base_link.
+set(vendor ${PROJECT_SOURCE_DIR}/tests/data/vendor)
+dockplan_cli_test(model_vendor_needs_tip ARGS model ${vendor}/vendor_6dof.urdf
+  PASS "several leaf links.*--tip")
+dockplan_cli_test(model_vendor_tip ARGS model ${vendor}/vendor_6dof.urdf --tip tcp --json
+  PASS "\"tip\": \"tcp\"")
+dockplan_cli_test(model_without_limits_file ARGS model ${PROJECT_SOURCE_DIR}/tests/data/bare_2dof.urdf
+  PASS "no joint_limits.yaml beside it, so no acceleration limits")
+dockplan_cli_test(motion_without_limits_file ARGS motion --model ${PROJECT_SOURCE_DIR}/tests/data/bare_2dof.urdf
+  --from 0 0 --to 10 10 PASS "joint 'j1' has no acceleration limit, which joint motion")
+dockplan_cli_test(ik_vendor_reference_link ARGS ik --model ${vendor}/vendor_6dof.urdf --tip tcp
+  --package-path ${vendor}/packages --heading 180 --pitch 0 --offset 0 0.1
+  PASS "reference link arm_base|reference link ds_body")
+dockplan_cli_test(ik_vendor_mesh_warning ARGS ik --model ${vendor}/vendor_6dof.urdf --tip tcp
+  --package-path ${vendor}/packages --heading 180 --pitch 0 --offset 0 0.1
+  PASS "warning: link 'link3': mesh 'package://vendor_6dof_description/meshes/collision/forearm.stl' not found")
+dockplan_cli_test(ik_unknown_reference_link ARGS ik --model ${vendor}/vendor_6dof.urdf --tip tcp
+  --reference-link base_link --heading 180 --pitch 0 --offset 0 0.1 --no-collision
+  PASS "--reference-link: link 'base_link' is not on the chain .*links fixed to its root: ds_body, arm_base")
+dockplan_cli_test(analyze_vendor_study ARGS analyze --model ${vendor}/vendor_6dof.urdf
+  --study ${vendor}/vendor_6dof.study.yaml --package-path ${vendor}/packages --no-cache --quiet
+  --out ${CMAKE_CURRENT_BINARY_DIR}/vendor-analysis PASS "wrote .*analysis.json")
+dockplan_cli_test(analyze_reference_link_names_the_key ARGS analyze --model ${vendor}/vendor_6dof.urdf
+  --tip tcp --study ${models}/studies/quick.yaml --no-cache --quiet
+  --out ${CMAKE_CURRENT_BINARY_DIR}/vendor-quick PASS "study reference_link: 'base_link'.*set reference_link in the study")
+dockplan_cli_test(analyze_tip_flag_and_study_differ ARGS analyze --model ${vendor}/vendor_6dof.urdf
+  --tip tool0 --study ${vendor}/vendor_6dof.study.yaml --no-cache --quiet
+  --out ${CMAKE_CURRENT_BINARY_DIR}/vendor-differ PASS "--tip tool0 and the study's tip_link 'tcp' differ")

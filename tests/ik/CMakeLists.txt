@@ -2,3 +2,8 @@ dockplan_test(solver_ik_test
   SOURCES docking_pose_test.cpp
   DEPENDS dockplan::solver
   LABELS solver)
+# Its own binary: it replaces the global operator new to count allocations.
+dockplan_test(solver_fast_ik_allocation_test
+  SOURCES fast_ik_allocation_test.cpp
+  DEPENDS dockplan::solver
+  LABELS solver)

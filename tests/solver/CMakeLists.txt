@@ -2,6 +2,7 @@ dockplan_test(solver_kinematics_test
   SOURCES
     kinematic_chain_test.cpp
     urdf_errors_test.cpp
+    vendor_limits_test.cpp
     approach_geometry_test.cpp
   DEPENDS dockplan::solver Ceres::ceres
   LABELS solver)

@@ -105,18 +105,27 @@ TEST_F(UrdfErrors, MissingLimits) {
   <joint name="spin" type="continuous"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/></joint>
 </robot>)");
   write("c.joint_limits.yaml", "joint_limits:\n  spin: {has_acceleration_limits: true, max_acceleration: 1}\n");
-  EXPECT_THAT(error_of(continuous), AllOf(HasSubstr("joint 'spin'"), HasSubstr("no <limit>")));
+  EXPECT_THAT(error_of(continuous), AllOf(HasSubstr("joint 'spin'"), HasSubstr("no <limit>"),
+                                          HasSubstr("no velocity limit")));
   // Position limits missing on a revolute joint read as lower = upper = 0.
   EXPECT_THAT(error_of(arm(R"(<axis xyz="0 1 0"/><limit velocity="1" effort="1"/>)")),
               AllOf(HasSubstr("joint 'j2'"), HasSubstr("missing position limits")));
 }
 
 TEST_F(UrdfErrors, MissingAccelerationLimits) {
-  EXPECT_THAT(error_of(arm(R"(<axis xyz="0 1 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/>)", false)),
-              HasSubstr("no acceleration limits"));
+  // Without a limits file the chain loads; what needs accelerations says so (vendor_limits_test).
+  EXPECT_NO_THROW(KinematicChain::FromUrdfFile(
+      arm(R"(<axis xyz="0 1 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/>)", false)));
   write("arm.joint_limits.yaml", "joint_limits:\n  j1: {has_acceleration_limits: true, max_acceleration: 2}\n");
   const std::filesystem::path urdf = dir_ / "arm.urdf";
-  EXPECT_THAT(error_of(urdf), AllOf(HasSubstr("arm.joint_limits.yaml"), HasSubstr("joint_limits.j2")));
+  const KinematicChain partial = KinematicChain::FromUrdfFile(urdf);
+  EXPECT_FALSE(partial.has_acceleration_limits());
+  try {
+    partial.require_acceleration_limits("motion");
+    ADD_FAILURE() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_THAT(std::string(e.what()), AllOf(HasSubstr("arm.joint_limits.yaml"), HasSubstr("joint 'j2'")));
+  }
   write("arm.joint_limits.yaml", "joint_limits:\n  j1: {has_acceleration_limits: true, max_acceleration: -2}\n");
   EXPECT_THAT(error_of(urdf), AllOf(HasSubstr("joint_limits.j1.max_acceleration"), HasSubstr("> 0")));
   write("arm.joint_limits.yaml", "joint_limits: [1, 2\n");

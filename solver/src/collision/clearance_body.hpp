@@ -34,7 +34,11 @@ struct CollisionBody {
   /// Capsule frame K = C rotated so that K's z is the capsule axis: X_CK has no translation.
   Eigen::Matrix3d R_CK = Eigen::Matrix3d::Identity();
   fcl::Capsuled outer{1.0, 0.0};  ///< contains the body
-  fcl::Capsuled inner{1.0, 0.0};  ///< contained in the body
+  fcl::Capsuled inner{1.0, 0.0};  ///< contained in the body (only when has_inner)
+  /// False for a mesh: no capsule is known to lie inside it, so capsules never prove it too close.
+  bool has_inner = true;
+  /// A mesh's vertices in C: its support function (penetration depth of the convex hull).
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> vertices;
   /// A cylinder's second pair of capsules, tighter near its flat ends (where the first pair leaves
   /// a gap of one radius each way): outer_end (radius sqrt(r² + e²), length L − 2e, e = min(r, L/2))
   /// reaches only 0.41 e past an end face; inner_thin (radius e/4, length L − e/2) reaches to e/8
@@ -60,6 +64,7 @@ struct ClearanceData {
   std::vector<PairBodies> pair_bodies;  ///< parallel to pairs
   std::vector<AllowedCollision> allowed;
   std::filesystem::path srdf;
+  std::vector<std::string> warnings;
 };
 }  // namespace internal
 

@@ -16,6 +16,7 @@
 #include <string>
 
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/capsule_capsule.h>
+#include <fcl/geometry/shape/capsule.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "collision/clearance_body.hpp"
@@ -118,7 +119,8 @@ double end_capsule_bound(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
 // in them from above.
 Verdict capsule_verdict(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
                         const CollisionBody& b, const Eigen::Isometry3d& X_RKb, double clearance) {
-  if (capsule_distance(a.inner, X_RKa, b.inner, X_RKb) < clearance) return Verdict::kTooClose;
+  const bool inner = a.has_inner && b.has_inner;
+  if (inner && capsule_distance(a.inner, X_RKa, b.inner, X_RKb) < clearance) return Verdict::kTooClose;
   if (!a.has_end_capsules && !b.has_end_capsules) return Verdict::kUnknown;
   const fcl::Capsuled& a_out = a.has_end_capsules ? a.outer_end : a.outer;
   const fcl::Capsuled& b_out = b.has_end_capsules ? b.outer_end : b.outer;
@@ -127,6 +129,7 @@ Verdict capsule_verdict(const CollisionBody& a, const Eigen::Isometry3d& X_RKa,
       (b.has_end_capsules && capsule_distance(a.outer, X_RKa, b.outer_end, X_RKb) >= clearance)) {
     return Verdict::kClear;
   }
+  if (!inner) return Verdict::kUnknown;
   const fcl::Capsuled& a_in = a.has_end_capsules ? a.inner_thin : a.inner;
   const fcl::Capsuled& b_in = b.has_end_capsules ? b.inner_thin : b.inner;
   if (capsule_distance(a_in, X_RKa, b_in, X_RKb) < clearance ||
@@ -151,6 +154,13 @@ void set_points(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, double d
 Eigen::Vector3d support(const CollisionBody& body, const Eigen::Isometry3d& X_RC, const Eigen::Vector3d& n) {
   const Eigen::Vector3d m = X_RC.linear().transpose() * n;
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  if (body.vertices) {  // a mesh: the support point of its convex hull
+    double best = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& v : *body.vertices) {
+      if (const double h = v.dot(m); h > best) best = h, p = v;
+    }
+    return X_RC * p;
+  }
   switch (body.geometry->getNodeType()) {
     case fcl::GEOM_SPHERE:
       p = static_cast<const fcl::Sphered&>(*body.geometry).radius * m;
@@ -166,6 +176,12 @@ Eigen::Vector3d support(const CollisionBody& body, const Eigen::Isometry3d& X_RC
     case fcl::GEOM_BOX: {
       const auto& b = static_cast<const fcl::Boxd&>(*body.geometry);
       for (int i = 0; i < 3; ++i) p[i] = std::abs(m[i]) > 1e-9 ? std::copysign(0.5 * b.side[i], m[i]) : 0.0;
+      break;
+    }
+    case fcl::GEOM_CAPSULE: {
+      const auto& c = static_cast<const fcl::Capsuled&>(*body.geometry);
+      p = c.radius * m;
+      p.z() += std::copysign(0.5 * c.lz, m.z());
       break;
     }
     default:
@@ -250,6 +266,7 @@ void penetration(const CollisionBody& a, const Eigen::Isometry3d& X_RCa, const C
   // on B's supporting plane (B's own support point can sit elsewhere on a flat face).
   out->n_R = -normal;
   out->distance_m = -depth;
+  out->depth_estimated = a.vertices != nullptr || b.vertices != nullptr;  // a mesh's convex hull
   out->p_a_R = support(a, X_RCa, normal);
   out->p_b_R = out->p_a_R - depth * normal;
 }

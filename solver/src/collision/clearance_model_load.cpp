@@ -13,6 +13,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "collision/clearance_body.hpp"
+#include "collision/clearance_mesh.hpp"
 #include "dockplan/solver/kinematics/model_error.hpp"
 #include "kinematics/urdf_pose.hpp"
 
@@ -28,14 +29,13 @@ LinkPair ordered(const std::string& a, const std::string& b) {
 
 class ClearanceBuilder {
  public:
-  ClearanceBuilder(const KinematicChain& chain, std::filesystem::path urdf,
-                   std::filesystem::path srdf)
-      : chain_(chain), urdf_(std::move(urdf)), srdf_(std::move(srdf)) {}
+  ClearanceBuilder(const KinematicChain& chain, std::filesystem::path urdf, ClearanceOptions options)
+      : chain_(chain), urdf_(std::move(urdf)), srdf_(options.srdf), options_(std::move(options)) {}
 
   internal::ClearanceData build() {
     parse();
-    internal::ClearanceData data{chain_, {}, {}, {}, {}, {}};
-    add_bodies(&data.bodies);
+    internal::ClearanceData data{chain_, {}, {}, {}, {}, {}, {}};
+    add_bodies(&data.bodies, &data.warnings);
     read_srdf(&data);
     add_pairs(&data);
     return data;
@@ -56,21 +56,71 @@ class ClearanceBuilder {
   }
 
   // Static links (joint -1) come first in chain.links(), so bodies keep that order.
-  void add_bodies(std::vector<CollisionBody>* bodies) const {
+  void add_bodies(std::vector<CollisionBody>* bodies, std::vector<std::string>* warnings) const {
     for (const ChainLink& link : chain_.links()) {
       const urdf::LinkConstSharedPtr ulink = model_->getLink(link.name);
       if (!ulink) fail("the chain's link '" + link.name + "' is not in this URDF");
       for (const urdf::CollisionSharedPtr& c : ulink->collision_array) {
         if (!c || !c->geometry) continue;
-        CollisionBody body = make_body(link.name, *c->geometry);
+        CollisionBody body;
+        if (c->geometry->type == urdf::Geometry::MESH) {
+          const FoundMesh mesh = make_mesh_body(*ulink, static_cast<const urdf::Mesh&>(*c->geometry), warnings);
+          body = mesh.body;
+          body.X_JC = link.X_JL * (mesh.found ? to_isometry(c->origin) * mesh.X_MC : mesh.X_MC);
+        } else {
+          body = make_body(link.name, *c->geometry);
+          body.X_JC = link.X_JL * to_isometry(c->origin);
+        }
         body.joint = link.joint;
-        body.X_JC = link.X_JL * to_isometry(c->origin);
         bodies->push_back(std::move(body));
       }
     }
     std::stable_sort(bodies->begin(), bodies->end(), [](const auto& x, const auto& y) {
       return (x.joint < 0) > (y.joint < 0);
     });
+  }
+
+  struct FoundMesh : MeshBody {
+    bool found = false;
+  };
+
+  // A mesh from its file, or, when no file is found, the link's bounding capsule (placed in the
+  // link frame, not the collision origin) with a warning.
+  FoundMesh make_mesh_body(const urdf::Link& link, const urdf::Mesh& mesh,
+                           std::vector<std::string>* warnings) const {
+    std::vector<std::filesystem::path> tried;
+    FoundMesh out;
+    if (const auto file = resolve_mesh(mesh.filename, urdf_, options_.package_paths, &tried)) {
+      const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      if (!scale.allFinite() || scale.minCoeff() <= 0.0) {
+        std::ostringstream v;
+        v << scale.transpose();
+        fail("link '" + link.name + "': <mesh scale=\"" + v.str() + "\"> must be finite and > 0");
+      }
+      static_cast<MeshBody&>(out) = load_mesh_body(link.name, *file, scale);
+      out.found = true;
+      return out;
+    }
+    // The link's extent as its joints see it: from its origin to the farthest child joint.
+    Eigen::Vector3d far = Eigen::Vector3d::Zero();
+    for (const auto& child : link.child_joints) {
+      const urdf::Vector3& p = child->parent_to_joint_origin_transform.position;
+      const Eigen::Vector3d c(p.x, p.y, p.z);
+      if (c.norm() > far.norm()) far = c;
+    }
+    const double radius = std::max(0.25 * far.norm(), 0.03);
+    static_cast<MeshBody&>(out) = capsule_body(link.name, Eigen::Vector3d::Zero(), far, radius);
+    std::ostringstream line;
+    line << "link '" << link.name << "': mesh '" << mesh.filename << "' not found";
+    if (mesh.filename.rfind("package://", 0) == 0 && options_.package_paths.empty()) {
+      line << " (no --package-path given)";
+    } else if (!tried.empty()) {
+      line << " (looked at " << tried.front().string() << (tried.size() > 1 ? ", ..." : "") << ")";
+    }
+    line << ": approximated by a capsule of radius " << radius << " m and length " << far.norm()
+         << " m from the link origin to its farthest child joint";
+    warnings->push_back(line.str());
+    return out;
   }
 
   void check_size(const std::string& link, const std::string& element, double value) const {
@@ -119,7 +169,7 @@ class ClearanceBuilder {
         break;
       }
       default:
-        fail("link '" + link + "': <collision> <mesh> is not supported (use cylinder, box or sphere)");
+        fail("link '" + link + "': unsupported <collision> geometry");
     }
     return body;
   }
@@ -175,6 +225,28 @@ class ClearanceBuilder {
         child = parent;
       }
     }
+    // Through links without collision geometry (offset frames, flanges): their neighbours meet
+    // at them, so every two links joined by a path of such links are adjacent.
+    const auto bare = [](const urdf::LinkConstSharedPtr& l) { return l->collision_array.empty() && !l->collision; };
+    const auto neighbours = [this](const urdf::LinkConstSharedPtr& l) {
+      std::vector<urdf::LinkConstSharedPtr> out;
+      if (l->parent_joint) out.push_back(model_->getLink(l->parent_joint->parent_link_name));
+      for (const auto& c : l->child_links) out.push_back(c);
+      return out;
+    };
+    for (const auto& link : links) {
+      std::set<std::string> seen{link->name};
+      std::vector<urdf::LinkConstSharedPtr> stack{link};
+      while (!stack.empty()) {
+        const urdf::LinkConstSharedPtr at = stack.back();
+        stack.pop_back();
+        for (const auto& next : neighbours(at)) {
+          if (!seen.insert(next->name).second) continue;
+          adjacent.insert(ordered(link->name, next->name));
+          if (bare(next)) stack.push_back(next);
+        }
+      }
+    }
     return adjacent;
   }
 
@@ -200,6 +272,7 @@ class ClearanceBuilder {
   const KinematicChain& chain_;
   std::filesystem::path urdf_;
   std::filesystem::path srdf_;
+  ClearanceOptions options_;
   urdf::ModelInterfaceSharedPtr model_;
 };
 
@@ -209,7 +282,14 @@ ClearanceModel::ClearanceModel(std::shared_ptr<const internal::ClearanceData> da
 
 ClearanceModel ClearanceModel::Load(const KinematicChain& chain, const std::filesystem::path& urdf,
                                     const std::filesystem::path& srdf) {
-  return ClearanceModel(std::make_shared<const internal::ClearanceData>(ClearanceBuilder(chain, urdf, srdf).build()));
+  ClearanceOptions options;
+  options.srdf = srdf;
+  return Load(chain, urdf, options);
+}
+
+ClearanceModel ClearanceModel::Load(const KinematicChain& chain, const std::filesystem::path& urdf,
+                                    const ClearanceOptions& options) {
+  return ClearanceModel(std::make_shared<const internal::ClearanceData>(ClearanceBuilder(chain, urdf, options).build()));
 }
 
 std::filesystem::path ClearanceModel::default_srdf(const std::filesystem::path& urdf) {
@@ -222,5 +302,6 @@ const std::vector<AllowedCollision>& ClearanceModel::allowed_collisions() const 
   return data_->allowed;
 }
 const std::filesystem::path& ClearanceModel::srdf_path() const { return data_->srdf; }
+const std::vector<std::string>& ClearanceModel::warnings() const { return data_->warnings; }
 
 }  // namespace dockplan::solver

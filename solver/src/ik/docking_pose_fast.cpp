@@ -121,13 +121,20 @@ FastSolve solve_docking_lm(const KinematicChain& chain, const DockingTarget& tar
                            const JointVector& seed, const JointVector& reference,
                            const JointVector& weights, const DockingPoseOptions& options) {
   const bool full = target.mode == OrientationMode::kFull;
+  // Fixed sizes up to 7 joints: TinySolver and the KKT walk then keep every matrix on the stack.
   switch (chain.dof()) {
-    case 5:
-      return full ? solve_fixed<kFullLsRows, 6>(chain, target, seed, reference, weights, options)
-                  : solve_fixed<kAxisLsRows, 6>(chain, target, seed, reference, weights, options);
-    case 6:
-      return full ? solve_fixed<kFullLsRows, 7>(chain, target, seed, reference, weights, options)
-                  : solve_fixed<kAxisLsRows, 7>(chain, target, seed, reference, weights, options);
+#define DOCKPLAN_FAST_CASE(DOF)                                                                    \
+  case DOF:                                                                                        \
+    return full ? solve_fixed<kFullLsRows, DOF + 1>(chain, target, seed, reference, weights, options) \
+                : solve_fixed<kAxisLsRows, DOF + 1>(chain, target, seed, reference, weights, options);
+    DOCKPLAN_FAST_CASE(1)
+    DOCKPLAN_FAST_CASE(2)
+    DOCKPLAN_FAST_CASE(3)
+    DOCKPLAN_FAST_CASE(4)
+    DOCKPLAN_FAST_CASE(5)
+    DOCKPLAN_FAST_CASE(6)
+    DOCKPLAN_FAST_CASE(7)
+#undef DOCKPLAN_FAST_CASE
     default:
       return solve_fixed<Eigen::Dynamic, Eigen::Dynamic>(chain, target, seed, reference, weights,
                                                          options);

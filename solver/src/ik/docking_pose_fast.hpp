@@ -1,5 +1,5 @@
 #pragma once
-// Levenberg–Marquardt on the docking residual (Ceres TinySolver, fixed-size for 5-7 joint arms).
+// Levenberg–Marquardt on the docking residual (Ceres TinySolver, fixed-size for arms of up to 7 joints).
 
 #include "ik/docking_residual.hpp"
 
@@ -16,7 +16,7 @@ struct FastSolve {
 
 /// Runs LM from seed (s starts at the path point nearest the seed's TCP). Redundant systems (axis
 /// mode, or more joints than conditions) then walk along the solution set towards `reference`
-/// (weighted by `weights`) while staying on it. No allocation for arms of 5 to 7 joints.
+/// (weighted by `weights`) while staying on it. No allocation for arms of up to 7 joints.
 FastSolve solve_docking_lm(const KinematicChain& chain, const DockingTarget& target,
                            const JointVector& seed, const JointVector& reference,
                            const JointVector& weights, const DockingPoseOptions& options);

@@ -1,5 +1,7 @@
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
+#include "dockplan/solver/kinematics/model_error.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -28,8 +30,8 @@ void validate_joint(const Joint& j) {
   if (!std::isfinite(l.velocity) || l.velocity <= 0.0) {
     bad("velocity limit must be finite and > 0, got " + std::to_string(l.velocity));
   }
-  if (!std::isfinite(l.acceleration) || l.acceleration <= 0.0) {
-    bad("acceleration limit must be finite and > 0, got " + std::to_string(l.acceleration));
+  if (!std::isnan(l.acceleration) && (!std::isfinite(l.acceleration) || l.acceleration <= 0.0)) {
+    bad("acceleration limit must be finite and > 0 (or NaN: not given), got " + std::to_string(l.acceleration));
   }
 }
 
@@ -37,10 +39,12 @@ void validate_joint(const Joint& j) {
 
 KinematicChain::KinematicChain(std::string model_name, std::string root_link,
                                std::string tip_link, std::vector<Joint> joints,
-                               const Eigen::Isometry3d& X_LT, std::vector<ChainLink> links)
+                               const Eigen::Isometry3d& X_LT, std::vector<ChainLink> links,
+                               std::filesystem::path limits_file)
     : model_name_(std::move(model_name)),
       root_link_(std::move(root_link)),
       tip_link_(std::move(tip_link)),
+      limits_file_(std::move(limits_file)),
       joints_(std::move(joints)),
       X_LT_(X_LT),
       links_(std::move(links)) {
@@ -75,6 +79,31 @@ KinematicChain::KinematicChain(std::string model_name, std::string root_link,
   }
 }
 
+bool KinematicChain::has_acceleration_limits() const {
+  for (const Joint& j : joints_) {
+    if (std::isnan(j.limits.acceleration)) return false;
+  }
+  return true;
+}
+
+void KinematicChain::require_acceleration_limits(const std::string& needed_for) const {
+  for (const Joint& j : joints_) {
+    if (!std::isnan(j.limits.acceleration)) continue;
+    const std::string where = limits_file_.empty() ? "a joint_limits.yaml beside the URDF (none was found)"
+                                                   : limits_file_.string();
+    throw ModelError("joint '" + j.name + "' has no acceleration limit, which " + needed_for +
+                     " needs: give has_acceleration_limits: true and max_acceleration in " + where);
+  }
+}
+
+std::vector<std::string> KinematicChain::fixed_links() const {
+  std::vector<std::string> names;
+  for (const ChainLink& link : links_) {
+    if (link.joint < 0) names.push_back(link.name);
+  }
+  return names;
+}
+
 const ChainLink* KinematicChain::find_link(const std::string& name) const {
   for (const ChainLink& link : links_) {
     if (link.name == name) return &link;
@@ -84,7 +113,12 @@ const ChainLink* KinematicChain::find_link(const std::string& name) const {
 
 Eigen::Isometry3d KinematicChain::X_R_fixed(const std::string& name) const {
   const ChainLink* link = find_link(name);
-  if (link == nullptr) throw std::invalid_argument("link '" + name + "' is not on the chain");
+  if (link == nullptr) {
+    std::string fixed;
+    for (const std::string& l : fixed_links()) fixed += (fixed.empty() ? "" : ", ") + l;
+    throw std::invalid_argument("link '" + name + "' is not on the chain " + root_link_ + " -> " + tip_link_ +
+                                " (links fixed to its root: " + fixed + ")");
+  }
   if (link->joint != -1) {
     throw std::invalid_argument("link '" + name + "' moves with joint '" +
                                 joint(link->joint).name + "', it is not fixed to the root");

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
@@ -86,7 +87,7 @@ class ChainBuilder {
     add_fixed_branches(&links);
     try {
       return KinematicChain(model_->getName(), root, tip, std::move(joints), X_pending,
-                            std::move(links));
+                            std::move(links), yaml_path_);
     } catch (const std::invalid_argument& e) {
       fail(e.what());
     }
@@ -126,7 +127,7 @@ class ChainBuilder {
     if (leaves.size() != 1) {
       std::string names;
       for (const auto& l : leaves) names += (names.empty() ? "" : ", ") + l;
-      fail("several leaf links below '" + root + "' (" + names + "): name the tip link");
+      fail("several leaf links below '" + root + "' (" + names + "): name the tip link (--tip, or tip_link in a study)");
     }
     return leaves.front();
   }
@@ -166,18 +167,34 @@ class ChainBuilder {
     }
   }
 
+  // The limits file overrides the URDF's limits (MoveIt's semantics). Without one, velocities and
+  // positions come from the URDF and the chain has no acceleration limits: loading works, and what
+  // needs them (motion, the acceleration-aware metric) says so.
   void load_yaml_limits() {
     std::filesystem::path file = options_.joint_limits_yaml;
     if (file.empty()) {
       const auto found = find_joint_limits_yaml(urdf_);
-      if (!found) {
-        fail("no acceleration limits: no " + urdf_.stem().string() +
-             ".joint_limits.yaml or joint_limits.yaml beside it");
-      }
+      if (!found) return;
       file = *found;
     }
     yaml_path_ = file;
     yaml_ = read_joint_limits_yaml(file);
+  }
+
+  // A limit from the YAML file in SI: !degrees converted for a revolute or continuous joint,
+  // refused for a prismatic one (whose limits are in m).
+  double si(const urdf::Joint& uj, const YamlLimit& limit, const std::string& key) const {
+    if (!limit.degrees) return limit.value;
+    if (uj.type == urdf::Joint::PRISMATIC) {
+      throw ModelError(yaml_path_.string() + ": joint_limits." + uj.name + "." + key +
+                       ": !degrees on prismatic joint '" + uj.name + "' (its limits are in m)");
+    }
+    return limit.value * std::numbers::pi / 180.0;
+  }
+
+  std::string yaml_name() const {
+    return yaml_path_.empty() ? "no " + urdf_.stem().string() + ".joint_limits.yaml beside the URDF"
+                              : "none in " + yaml_path_.string();
   }
 
   Joint make_joint(const urdf::Joint& uj, const Eigen::Isometry3d& X_PJ) const {
@@ -191,7 +208,7 @@ class ChainBuilder {
       case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
       default: fail(where + "unsupported joint type (floating, planar)");
     }
-    if (uj.mimic) fail(where + "<mimic> joints are not supported");
+    if (uj.mimic) fail(where + "<mimic> joints are not supported on the chain");
     const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
     if (!axis.allFinite() || axis.norm() < 1e-9) {
       std::ostringstream xyz;
@@ -199,15 +216,36 @@ class ChainBuilder {
       fail(where + "<axis xyz=\"" + xyz.str() + "\"> is zero");
     }
     j.axis = axis.normalized();
-    if (!uj.limits) fail(where + "no <limit> element (velocity limit needed)");
-    if (!(uj.limits->velocity > 0.0)) {
-      fail(where + "<limit velocity=\"" + std::to_string(uj.limits->velocity) + "\"> must be > 0");
+    YamlJointLimits yaml;
+    if (const auto entry = yaml_.find(uj.name); entry != yaml_.end()) yaml = entry->second;
+
+    if (yaml.max_velocity) {
+      j.limits.velocity = si(uj, *yaml.max_velocity, "max_velocity");
+    } else if (uj.limits && uj.limits->velocity > 0.0) {
+      j.limits.velocity = uj.limits->velocity;
+    } else {
+      const std::string urdf_says = uj.limits ? "<limit velocity=\"" + std::to_string(uj.limits->velocity) +
+                                                    "\"> (must be > 0)"
+                                              : "no <limit> element";
+      fail(where + "no velocity limit: " + urdf_says + " in the URDF, and no has_velocity_limits: true / "
+                   "max_velocity (" + yaml_name() + ")");
     }
-    j.limits.velocity = uj.limits->velocity;
     if (j.type == JointType::kContinuous) {
+      if (yaml.min_position) {
+        throw ModelError(yaml_path_.string() + ": joint_limits." + uj.name +
+                         ".has_position_limits: position limits on continuous joint '" + uj.name +
+                         "' are not supported (make it revolute in the URDF)");
+      }
       j.limits.lower = -std::numeric_limits<double>::infinity();
       j.limits.upper = std::numeric_limits<double>::infinity();
+    } else if (yaml.min_position) {
+      j.limits.lower = si(uj, *yaml.min_position, "min_position");
+      j.limits.upper = si(uj, *yaml.max_position, "max_position");
     } else {
+      if (!uj.limits) {
+        fail(where + "no <limit> element and no has_position_limits: true / min_position, max_position (" +
+             yaml_name() + ")");
+      }
       j.limits.lower = uj.limits->lower;
       j.limits.upper = uj.limits->upper;
       if (!(j.limits.lower < j.limits.upper)) {
@@ -215,13 +253,8 @@ class ChainBuilder {
              std::to_string(j.limits.upper) + "\"> is empty (missing position limits?)");
       }
     }
-    const auto entry = yaml_.find(uj.name);
-    if (entry == yaml_.end() || !entry->second.max_acceleration) {
-      throw ModelError(yaml_path_.string() + ": joint_limits." + uj.name +
-                       ": no max_acceleration (has_acceleration_limits: true is required)");
-    }
-    if (entry->second.max_velocity) j.limits.velocity = *entry->second.max_velocity;
-    j.limits.acceleration = *entry->second.max_acceleration;
+    j.limits.acceleration = yaml.max_acceleration ? si(uj, *yaml.max_acceleration, "max_acceleration")
+                                                  : std::numeric_limits<double>::quiet_NaN();
     return j;
   }
 

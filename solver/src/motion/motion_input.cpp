@@ -62,6 +62,7 @@ std::string_view to_string(MotionResult result) {
 }
 
 MotionLimits MotionLimits::FromChain(const KinematicChain& chain) {
+  chain.require_acceleration_limits("joint motion (its profiles and transcriptions)");
   MotionLimits limits;
   limits.lower = chain.lower_limits();
   limits.upper = chain.upper_limits();

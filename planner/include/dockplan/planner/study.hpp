@@ -58,6 +58,8 @@ struct Study {
   BranchPolicy branch_policy = BranchPolicy::kBest;  ///< [best]
   bool acceleration_aware = false;  ///< t_AP from the rest-to-rest time-optimal profile [false]
   std::string reference_link = "base_link";  ///< link whose origin is the DS reference point
+  std::string root_link;  ///< root of the arm's chain [""]: the URDF's root link
+  std::string tip_link;   ///< tip (TCP) of the arm's chain [""]: the only leaf below the root
 };
 
 /// Reads and validates a study file. YAML keys (units in the names):
@@ -75,6 +77,8 @@ struct Study {
 ///   branch_policy: best               # best | continuity
 ///   acceleration_aware: false
 ///   reference_link: base_link
+///   root_link: ds_body                # optional: the chain's root and tip in the URDF
+///   tip_link: tcp
 /// Throws StudyError naming the file, the key and the value for a missing file, malformed YAML,
 /// a missing or unknown key, a wrong type, a non-positive step, an extent that is not a whole
 /// number of steps, d_th not above the grid step, or an out-of-range angle.

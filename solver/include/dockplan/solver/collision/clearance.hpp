@@ -63,8 +63,23 @@ struct AllowedCollision {
   std::string reason;
 };
 
-/// Collision geometry of a chain (URDF `<collision>` cylinders, boxes, spheres) with the pairs to
-/// check. Immutable after Load(); every query is const and safe to run concurrently from any number
+/// How ClearanceModel::Load finds the files a URDF refers to.
+struct ClearanceOptions {
+  /// The SRDF. Default "": ClearanceModel::default_srdf(urdf), where a missing file means no
+  /// exemptions.
+  std::filesystem::path srdf;
+  /// Folders where `package://NAME/rest` meshes are looked for, in order (the ROS convention):
+  /// DIR/NAME/rest, DIR/share/NAME/rest, and DIR/rest when DIR itself is called NAME. Relative
+  /// mesh file names are relative to the URDF's folder, `file://` names absolute.
+  std::vector<std::filesystem::path> package_paths;
+};
+
+/// Collision geometry of a chain (URDF `<collision>` cylinders, boxes, spheres and meshes) with
+/// the pairs to check. A mesh (STL, DAE, OBJ, ... read with assimp, with its `scale`) becomes an
+/// FCL BVH model (OBBRSS); a mesh that cannot be found becomes the link's bounding capsule (from
+/// its origin to its farthest child joint, radius a quarter of that length, at least 0.03 m) and a
+/// warning naming the link and the file (warnings()). Penetration depths of meshes come from their
+/// vertices' convex hull (PairDistance::depth_estimated). Immutable after Load(); every query is const and safe to run concurrently from any number
 /// of threads (per-call FCL requests, thread_local scratch, no shared mutable state). Cheap to copy
 /// (shares the immutable data). Pairs settled by bounding capsules (FCL's closed-form capsule
 /// distance) allocate nothing; a pair that needs FCL's GJK (~7 µs) or EPA (penetration, ~50 µs)
@@ -72,21 +87,25 @@ struct AllowedCollision {
 ///
 /// Checked pairs: every arm link (one that moves with q) against every static body (the root link,
 /// the DS body, and links fixed to it), and arm link against arm link unless they are adjacent
-/// (parent/child in the URDF, or neighbours through zero-length links such as a wrist between
-/// intersecting axes) or ride on the same joint frame; minus the SRDF's disable_collisions pairs.
+/// (parent/child in the URDF, neighbours through links without collision geometry such as a
+/// vendor's offset or flange frames, as MoveIt's setup assistant finds them adjacent, or through
+/// zero-length links such as a wrist between intersecting axes) or ride on the same joint frame;
+/// minus the SRDF's disable_collisions pairs.
 class ClearanceModel {
  public:
   /// Loads the collision geometry of chain.links() (and of the root link) from urdf, the file the
   /// chain came from, and the allowed-collision list from srdf. Default srdf "": default_srdf(urdf),
   /// where a missing file means no exemptions. Keeps its own copy of the chain.
   /// Throws ModelError naming the file and element for: a URDF that does not hold the chain's
-  /// links, mesh geometry (not supported: use cylinder, box or sphere), a non-positive or
-  /// non-finite size, an explicitly named srdf that does not exist, malformed SRDF XML, an SRDF
+  /// links, a mesh file that exists but cannot be read, a non-positive or non-finite size, an explicitly named srdf that does not exist, malformed SRDF XML, an SRDF
   /// whose root is not `<robot>` or names another robot, a disable_collisions entry without link1
   /// or link2 or naming a link the URDF does not have, and `<disable_default_collisions>` /
   /// `<enable_collisions>` (not supported).
   static ClearanceModel Load(const KinematicChain& chain, const std::filesystem::path& urdf,
                              const std::filesystem::path& srdf = {});
+  /// The same with the mesh search folders of options.
+  static ClearanceModel Load(const KinematicChain& chain, const std::filesystem::path& urdf,
+                             const ClearanceOptions& options);
 
   /// MoveIt's convention: `<stem>.srdf` beside the URDF (models/arm.urdf -> models/arm.srdf).
   static std::filesystem::path default_srdf(const std::filesystem::path& urdf);
@@ -131,6 +150,8 @@ class ClearanceModel {
   const std::vector<AllowedCollision>& allowed_collisions() const;
   /// The SRDF that was read; empty when none was found.
   const std::filesystem::path& srdf_path() const;
+  /// What Load() approximated, one line each (a mesh not found, replaced by a capsule).
+  const std::vector<std::string>& warnings() const;
 
  private:
   explicit ClearanceModel(std::shared_ptr<const internal::ClearanceData> data);

@@ -1,5 +1,6 @@
 #pragma once
-// MoveIt-style joint_limits.yaml: per-joint acceleration (and optionally velocity) limits.
+// MoveIt's joint_limits.yaml: per-joint position, velocity and acceleration limits that override
+// the URDF's, read as MoveIt reads them.
 
 #include <filesystem>
 #include <map>
@@ -8,16 +9,33 @@
 
 namespace dockplan::solver {
 
-/// The limits one joint's entry under `joint_limits:` gives. A limit is present when its
-/// `has_*_limits` flag is true and its `max_*` value is given.
-struct YamlJointLimits {
-  std::optional<double> max_velocity;      ///< rad/s (m/s); overrides the URDF's when present
-  std::optional<double> max_acceleration;  ///< rad/s² (m/s²)
+/// One limit value as the file gives it. degrees is true when the value carried the YAML tag
+/// `!degrees` (deg, deg/s, deg/s²): the chain loader converts it for a revolute or continuous joint
+/// and refuses it for a prismatic one.
+struct YamlLimit {
+  double value = 0.0;
+  bool degrees = false;
 };
 
-/// Reads `joint_limits: {<joint>: {has_velocity_limits, max_velocity, has_acceleration_limits,
-/// max_acceleration}}`. Throws ModelError naming the file and key for a missing file, malformed
-/// YAML, a non-numeric or non-positive limit, or a `max_*` without its `has_*` flag set.
+/// The limits one joint's entry gives. As in MoveIt, a `max_*` (or `min_position`/`max_position`)
+/// value counts only when its `has_*_limits` flag is true; with the flag false or absent the value
+/// is ignored, whatever it is (the Setup Assistant writes `has_acceleration_limits: false,
+/// max_acceleration: 0`). Present limits override the URDF's.
+struct YamlJointLimits {
+  std::optional<YamlLimit> min_position;      ///< rad (m)
+  std::optional<YamlLimit> max_position;      ///< rad (m)
+  std::optional<YamlLimit> max_velocity;      ///< rad/s (m/s), > 0
+  std::optional<YamlLimit> max_acceleration;  ///< rad/s² (m/s²), > 0
+};
+
+/// Reads the `joint_limits:` map of a MoveIt limits file: at the top level (MoveIt 1, MoveIt 2's
+/// config package) or in a ROS 2 parameter file (`<node or /**>: ros__parameters:
+/// [robot_description_planning:] joint_limits:`). Other keys (default_velocity_scaling_factor,
+/// cartesian_limits, has_jerk_limits, ...) are ignored. Values may carry `!degrees`; any other
+/// application tag is refused. Throws ModelError naming the file and key for a missing file,
+/// malformed YAML, no joint_limits map, a flag that is not a boolean, a flagged limit that is
+/// missing, not a number, not finite, or not > 0 (velocity, acceleration), min_position above
+/// max_position, and an unknown tag.
 std::map<std::string, YamlJointLimits> read_joint_limits_yaml(const std::filesystem::path& path);
 
 /// Where a URDF's limits file is looked for: `<stem>.joint_limits.yaml` beside it, then

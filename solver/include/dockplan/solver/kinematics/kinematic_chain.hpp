@@ -47,18 +47,22 @@ struct ChainOptions {
   /// Tip link of the chain (the TCP). Default "": the only leaf link below the root; an error when
   /// there are several.
   std::string tip_link;
-  /// MoveIt-style limits file. Default "": find_joint_limits_yaml() beside the URDF. Every movable
-  /// joint needs an acceleration limit from it.
+  /// MoveIt limits file; its limits override the URDF's. Default "": find_joint_limits_yaml()
+  /// beside the URDF, and none when there is none there (then the chain has no acceleration
+  /// limits, see KinematicChain::has_acceleration_limits()).
   std::filesystem::path joint_limits_yaml;
 };
 
-/// A validated serial chain: every movable joint has a unit axis and finite, positive velocity and
-/// acceleration limits; revolute and prismatic joints have lower <= upper. Immutable after load.
+/// A validated serial chain: every movable joint has a unit axis and a finite, positive velocity
+/// limit; revolute and prismatic joints have lower <= upper; acceleration limits are finite and
+/// positive, or NaN for "not given" (a URDF without a limits file). Immutable after load.
 class KinematicChain {
  public:
-  /// Loads the chain from root to tip of a URDF file. Throws ModelError (one line naming the file
-  /// and element) for a missing or malformed file, an unknown root or tip, a tip not below the
-  /// root, missing limits, a zero axis, an unsupported joint type or more than kMaxDof joints.
+  /// Loads the chain from root to tip of a URDF file. Limits: the limits file's where it gives
+  /// them, else the URDF's. Throws ModelError (one line naming the file and element) for a missing
+  /// or malformed file, an unknown root or tip, a tip not below the root, a joint with no velocity
+  /// or position limit from either file, a zero axis, an unsupported joint type or more than
+  /// kMaxDof joints.
   static KinematicChain FromUrdfFile(const std::filesystem::path& urdf,
                                      const ChainOptions& options = {});
 
@@ -66,7 +70,7 @@ class KinematicChain {
   /// of the class comment does not hold. X_LT is the pose of the tip in the last joint's frame.
   KinematicChain(std::string model_name, std::string root_link, std::string tip_link,
                  std::vector<Joint> joints, const Eigen::Isometry3d& X_LT,
-                 std::vector<ChainLink> links = {});
+                 std::vector<ChainLink> links = {}, std::filesystem::path limits_file = {});
 
   int dof() const { return static_cast<int>(joints_.size()); }
   const std::vector<Joint>& joints() const { return joints_; }
@@ -74,6 +78,16 @@ class KinematicChain {
   const std::string& model_name() const { return model_name_; }
   const std::string& root_link() const { return root_link_; }
   const std::string& tip_link() const { return tip_link_; }
+  /// The joint_limits.yaml the limits came from; empty when the URDF alone gave them.
+  const std::filesystem::path& limits_file() const { return limits_file_; }
+  /// True when every joint has an acceleration limit.
+  bool has_acceleration_limits() const;
+  /// Throws ModelError naming the first joint without an acceleration limit, what needs it
+  /// (needed_for, e.g. "motion") and where to give it. Nothing when every joint has one.
+  void require_acceleration_limits(const std::string& needed_for) const;
+  /// Links fixed to the root (ChainLink::joint == -1), in chain order: the candidates for a
+  /// reference link.
+  std::vector<std::string> fixed_links() const;
   /// Pose of the tip in the frame of the last movable joint.
   const Eigen::Isometry3d& X_LT() const { return X_LT_; }
 
@@ -119,6 +133,7 @@ class KinematicChain {
   std::string model_name_;
   std::string root_link_;
   std::string tip_link_;
+  std::filesystem::path limits_file_;
   std::vector<Joint> joints_;
   // What tip_pose() needs of each joint, laid out for the hot loop: the fixed offset, whether it
   // rotates at all (all-zero rpy is the common case and skips a product), and the axis class
