@@ -117,20 +117,20 @@ int serve(const ServeArgs& args) {
   }
   // The chain's root and tip: the flags, or what the study (or the served analysis' study) names.
   std::optional<planner::Study> study;
-  std::optional<planner::Analysis> served;
+  std::optional<planner::Analysis> from_file;
   if (args.analysis.empty()) {
     study = planner::load_study(args.study);
   } else {
-    served = planner::read_analysis_file(args.analysis);
+    from_file = planner::read_analysis_file(args.analysis);
   }
-  const planner::Study& chain_study = study ? *study : served->study;
+  const planner::Study& chain_study = study ? *study : from_file->study;
   const solver::ChainOptions chain_options = args.model.chain_options(chain_study.root_link, chain_study.tip_link);
   const auto chain = solver::KinematicChain::FromUrdfFile(args.model.model, chain_options);
   if (study) {
     study->root_link = chain_options.root_link;
     study->tip_link = chain_options.tip_link;
   }
-  const planner::Analysis analysis = study ? compute_analysis(args, chain, *study) : std::move(*served);
+  const planner::Analysis analysis = study ? compute_analysis(args, chain, *study) : std::move(*from_file);
   planner::check_analysis_model(analysis, planner::find_model_files(args.model.model));
   planner::PlanLookupOptions lookup_options;
   lookup_options.max_direction_error_rad = args.max_direction_error_deg * std::numbers::pi / 180.0;

@@ -19,6 +19,9 @@ std::atomic<long long> g_allocations{0};
 thread_local bool t_counting = false;
 }  // namespace
 
+// The replaced pair below frees with std::free what it allocated with std::malloc; GCC sees an
+// operator new result reach free() once gtest's code is inlined, a false alarm here.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -77,10 +80,7 @@ INSTANTIATE_TEST_SUITE_P(Arms, FastIkAllocation,
                                            Arm{"industrial_6dof.urdf", OrientationMode::kFull},
                                            Arm{"rail_6dof.urdf", OrientationMode::kFull},
                                            Arm{"redundant_7dof.urdf", OrientationMode::kFull}),
-                         [](const auto& info) {
-                           std::string name = info.param.file.substr(0, info.param.file.find('.'));
-                           return name;
-                         });
+                         [](const auto& arm) { return arm.param.file.substr(0, arm.param.file.find('.')); });
 
 }  // namespace
 }  // namespace dockplan::solver

@@ -66,10 +66,11 @@ std::optional<YamlLimit> flagged(const std::filesystem::path& path, const std::s
   return limit;
 }
 
-// node[a.b.c], where a ROS 2 parameter file may nest the parts or join some of them with dots.
+// node[a.b.c], where a ROS 2 parameter file may nest the parts or join some of them with dots;
+// an undefined node (false) when it is not there (a default YAML::Node is a defined null).
 YAML::Node descend(const YAML::Node& node, const std::vector<std::string>& parts, std::size_t first = 0) {
   if (first == parts.size()) return node;
-  if (!node.IsMap()) return YAML::Node();
+  if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   std::string key;
   for (std::size_t k = first; k < parts.size(); ++k) {
     key += (k == first ? "" : ".") + parts[k];
@@ -77,7 +78,7 @@ YAML::Node descend(const YAML::Node& node, const std::vector<std::string>& parts
       if (YAML::Node found = descend(child, parts, k + 1)) return found;
     }
   }
-  return YAML::Node();
+  return YAML::Node(YAML::NodeType::Undefined);
 }
 
 YAML::Node find_limits(const std::filesystem::path& path, const YAML::Node& root) {
