@@ -90,7 +90,7 @@ YAML::Node find_limits(const std::filesystem::path& path, const YAML::Node& root
     if (!params) continue;
     YAML::Node limits = descend(params, {"robot_description_planning", "joint_limits"});
     if (!limits) limits = descend(params, {"joint_limits"});
-    if (limits) found.emplace_back(item.first.as<std::string>(), limits);
+    if (limits) found.emplace_back(item.first.IsScalar() ? item.first.Scalar() : "?", limits);
   }
   if (found.empty()) {
     fail(path, "no 'joint_limits:' map (looked at the top level and under <node>: ros__parameters: "
@@ -117,7 +117,10 @@ std::map<std::string, YamlJointLimits> read_joint_limits_yaml(const std::filesys
   if (!limits.IsMap()) fail(path, "joint_limits must be a map of joint names");
   std::map<std::string, YamlJointLimits> result;
   for (const auto& item : limits) {
-    const std::string joint = item.first.as<std::string>();
+    if (!item.first.IsScalar()) {
+      fail(path, "joint_limits: a key at line " + std::to_string(item.first.Mark().line + 1) + " is not a joint name");
+    }
+    const std::string joint = item.first.Scalar();
     const std::string where = "joint_limits." + joint + ".";
     const YAML::Node& entry = item.second;
     if (!entry.IsMap()) fail(path, "joint_limits." + joint + " must be a map");
