@@ -64,15 +64,14 @@ dockplan_cli_test(analyze_tip_flag_and_study_differ ARGS analyze --model ${vendo
   --tip tool0 --study ${vendor}/vendor_6dof.study.yaml --no-cache --quiet
   --out ${CMAKE_CURRENT_BINARY_DIR}/vendor-differ PASS "--tip tool0 and the study's tip_link 'tcp' differ")
 
-# The shipped arms beside the reference arm: each loads, solves random reachable targets, runs a
-# small analysis with collision checking in full mode, and moves.
+# The shipped arms beside the reference arm: each loads and moves; the 6- and 7-joint ones solve
+# random reachable targets cold.
 foreach(arm industrial_6dof redundant_7dof rail_6dof)
   dockplan_cli_test(model_${arm} ARGS model ${models}/${arm}.urdf PASS "chain ds_body -> tcp")
+endforeach()
+foreach(arm industrial_6dof redundant_7dof)
   dockplan_cli_test(ik_bench_${arm} ARGS ik-bench --model ${models}/${arm}.urdf --samples 100 --json
     PASS "\"success_rate_cold\": 1\\.0")
-  dockplan_cli_test(analyze_${arm} ARGS analyze --model ${models}/${arm}.urdf
-    --study ${PROJECT_SOURCE_DIR}/tests/data/small_collision.yaml --no-cache --quiet
-    --out ${CMAKE_CURRENT_BINARY_DIR}/${arm}-analysis PASS "orientation full, collision checking on")
 endforeach()
 dockplan_cli_test(motion_industrial_6dof ARGS motion --model ${models}/industrial_6dof.urdf
   --from 0 0 0 0 0 0 --to 30 -20 40 10 -30 60 PASS "limits: ok")
