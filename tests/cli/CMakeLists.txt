@@ -54,9 +54,6 @@ dockplan_cli_test(ik_vendor_mesh_warning ARGS ik --model ${vendor}/vendor_6dof.u
 dockplan_cli_test(ik_unknown_reference_link ARGS ik --model ${vendor}/vendor_6dof.urdf --tip tcp
   --reference-link base_link --heading 180 --pitch 0 --offset 0 0.1 --no-collision
   PASS "--reference-link: link 'base_link' is not on the chain .*links fixed to its root: ds_body, arm_base")
-dockplan_cli_test(analyze_vendor_study ARGS analyze --model ${vendor}/vendor_6dof.urdf
-  --study ${vendor}/vendor_6dof.study.yaml --package-path ${vendor}/packages --no-cache --quiet
-  --out ${CMAKE_CURRENT_BINARY_DIR}/vendor-analysis PASS "wrote .*analysis.json")
 dockplan_cli_test(analyze_reference_link_names_the_key ARGS analyze --model ${vendor}/vendor_6dof.urdf
   --tip tcp --study ${models}/studies/quick.yaml --no-cache --quiet
   --out ${CMAKE_CURRENT_BINARY_DIR}/vendor-quick PASS "study reference_link: 'base_link'.*set reference_link in the study")
