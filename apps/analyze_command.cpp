@@ -15,13 +15,13 @@
 #include "dockplan/planner/dockability_analysis.hpp"
 #include "dockplan/planner/study.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 
 namespace dockplan::apps {
 namespace {
 
 struct AnalyzeArgs {
-  std::string model = default_model();
+  ModelFlags model;
   std::string study = default_study("quick");
   std::string out = "dockplan-out";
   int threads = 0;
@@ -32,17 +32,23 @@ struct AnalyzeArgs {
 
 int run_analyze(const AnalyzeArgs& args) {
   const auto started = std::chrono::steady_clock::now();
-  const planner::Study study = planner::load_study(args.study);
-  const planner::ModelFiles files = planner::find_model_files(args.model);
+  planner::Study study = planner::load_study(args.study);
+  // The chain's links enter the study (and so the cache key) whether a flag or the study named them.
+  const solver::ChainOptions chain_options = args.model.chain_options(study.root_link, study.tip_link);
+  study.root_link = chain_options.root_link;
+  study.tip_link = chain_options.tip_link;
+  planner::ModelFiles files = planner::find_model_files(args.model.model);
+  for (const auto& dir : args.model.package_paths) files.package_paths.emplace_back(dir);
   planner::AnalysisOptions options;
   options.threads = args.threads;
   options.search.seed_spacing_m = args.seed_spacing_m;
   if (!args.quiet) options.progress = [](std::string_view line) { std::cerr << "analyze: " << line << "\n"; };
 
   const planner::AnalysisCache cache;
-  const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf);
+  const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf, chain_options);
   planner::CachedAnalysisOutcome outcome;
   planner::analyze_cached(chain, files, study, options, args.no_cache ? nullptr : &cache, args.out, &outcome);
+  for (const auto& line : outcome.clearance_warnings) std::cerr << "dockplan analyze: warning: " << line << "\n";
   if (outcome.restored) {
     std::cerr << "analyze: reused the cached result " << outcome.key.substr(0, 16) << " from " << cache.root().string()
               << " (--no-cache recomputes)\n";
@@ -69,7 +75,7 @@ Command add_analyze_command(CLI::App& app) {
   auto args = std::make_shared<AnalyzeArgs>();
   CLI::App* sub = app.add_subcommand(
       "analyze", "Dockability analysis of a study: metric, regions, optimal approach paths, figures");
-  sub->add_option("--model", args->model, "URDF file (limits and SRDF beside it)")->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF file (limits and SRDF beside it)");
   sub->add_option("--study", args->study, "Study YAML")->capture_default_str();
   sub->add_option("--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Worker threads (0: every core); the result does not depend on it")

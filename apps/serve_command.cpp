@@ -34,14 +34,14 @@
 #include "dockplan/transport/docking_node.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
-#include "model_paths.hpp"
+#include "model_flags.hpp"
 #include "stop_signals.hpp"
 
 namespace dockplan::apps {
 namespace {
 
 struct ServeArgs {
-  std::string model = default_model();
+  ModelFlags model;
   std::string study = default_study("quick");
   std::string cache;
   std::string analysis;
@@ -60,9 +60,10 @@ struct ServeArgs {
 
 void progress(std::string_view line) { std::cerr << "dockplan serve: " << line << "\n"; }
 
-planner::Analysis compute_analysis(const ServeArgs& args, const solver::KinematicChain& chain) {
-  const planner::Study study = planner::load_study(args.study);
-  const planner::ModelFiles files = planner::find_model_files(args.model);
+planner::Analysis compute_analysis(const ServeArgs& args, const solver::KinematicChain& chain,
+                                   const planner::Study& study) {
+  planner::ModelFiles files = planner::find_model_files(args.model.model);
+  for (const auto& dir : args.model.package_paths) files.package_paths.emplace_back(dir);
   planner::AnalysisOptions options;
   options.progress = progress;
   std::optional<planner::AnalysisCache> cache;
@@ -82,6 +83,7 @@ planner::Analysis compute_analysis(const ServeArgs& args, const solver::Kinemati
   planner::CachedAnalysisOutcome outcome;
   planner::Analysis analysis =
       planner::analyze_cached(chain, files, study, options, cache ? &*cache : nullptr, dir, &outcome);
+  for (const auto& line : outcome.clearance_warnings) progress("warning: " + line);
   if (outcome.restored) {
     progress("analysis restored from the cache " + (cache->root() / outcome.key).string());
   } else if (cache) {
@@ -111,10 +113,23 @@ int serve(const ServeArgs& args) {
   if (args.on_demand_cache < 1) {
     throw std::invalid_argument("--on-demand-cache = " + std::to_string(args.on_demand_cache) + ": must be >= 1");
   }
-  const auto chain = solver::KinematicChain::FromUrdfFile(args.model, {});
-  const planner::Analysis analysis =
-      args.analysis.empty() ? compute_analysis(args, chain) : planner::read_analysis_file(args.analysis);
-  planner::check_analysis_model(analysis, planner::find_model_files(args.model));
+  // The chain's root and tip: the flags, or what the study (or the served analysis' study) names.
+  std::optional<planner::Study> study;
+  std::optional<planner::Analysis> from_file;
+  if (args.analysis.empty()) {
+    study = planner::load_study(args.study);
+  } else {
+    from_file = planner::read_analysis_file(args.analysis);
+  }
+  const planner::Study& chain_study = study ? *study : from_file->study;
+  const solver::ChainOptions chain_options = args.model.chain_options(chain_study.root_link, chain_study.tip_link);
+  const auto chain = solver::KinematicChain::FromUrdfFile(args.model.model, chain_options);
+  if (study) {
+    study->root_link = chain_options.root_link;
+    study->tip_link = chain_options.tip_link;
+  }
+  const planner::Analysis analysis = study ? compute_analysis(args, chain, *study) : std::move(*from_file);
+  planner::check_analysis_model(analysis, planner::find_model_files(args.model.model));
   // On-demand solves re-analyse with the analysis' study: it must suit this arm as a study file must.
   if (!args.analysis.empty()) planner::check_study_reach(analysis.study, chain, args.analysis, "study.");
   planner::PlanLookupOptions lookup_options;
@@ -138,7 +153,7 @@ int serve(const ServeArgs& args) {
   std::optional<solver::ClearanceModel> clearance;
   if (analysis.study.collision_checking && !args.fixed_reply &&
       (on_demand_options.bound_rad > 0.0 || controller_on)) {
-    clearance = solver::ClearanceModel::Load(chain, args.model, solver::ClearanceModel::default_srdf(args.model));
+    clearance = args.model.clearance(chain, "serve");
   }
 
   sigset_t signals = block_stop_signals();
@@ -201,8 +216,7 @@ int serve(const ServeArgs& args) {
 Command add_serve_command(CLI::App& app) {
   auto args = std::make_shared<ServeArgs>();
   CLI::App* sub = app.add_subcommand("serve", "Answer plan requests over DDS (loopback by default)");
-  sub->add_option("--model", args->model, "URDF of the arm (limits: <stem>.joint_limits.yaml)")
-      ->capture_default_str();
+  add_model_flags(sub, &args->model, "URDF of the arm (limits: <stem>.joint_limits.yaml)");
   sub->add_option("--study", args->study, "study YAML to analyse at start")->capture_default_str();
   sub->add_option("--cache", args->cache,
                   "cache folder: reuse the analysis of the same model and study");

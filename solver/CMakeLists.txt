@@ -9,5 +9,6 @@ dockplan_module(solver
     Ceres::ceres
     dockplan::ipopt
     fcl
+    assimp::assimp
     tinyxml2::tinyxml2
     yaml-cpp)

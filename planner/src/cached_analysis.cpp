@@ -27,7 +27,10 @@ Analysis analyze_cached(const solver::KinematicChain& chain, const ModelFiles& m
     }
   }
   std::optional<solver::ClearanceModel> clearance;
-  if (study.collision_checking) clearance = solver::ClearanceModel::Load(chain, model.urdf, model.srdf);
+  if (study.collision_checking) {
+    clearance = solver::ClearanceModel::Load(chain, model.urdf, {model.srdf, model.package_paths});
+    out.clearance_warnings = clearance->warnings();
+  }
   Analysis analysis = analyze(chain, clearance ? &*clearance : nullptr, study, options);
   analysis.model_sha256 = file_sha256(model.urdf);
   analysis.limits_sha256 = model.joint_limits.empty() ? "" : file_sha256(model.joint_limits);

@@ -183,7 +183,7 @@ Study parse_study(const std::string& yaml_text, const std::string& origin) {
   reader.check_keys(root, "",
                     {"name", "directions", "grid", "d_th_m", "v_th_mps", "orientation_mode",
                      "collision_checking", "clearance_m", "vehicle_roll_deg", "branch_policy",
-                     "acceleration_aware", "reference_link"});
+                     "acceleration_aware", "reference_link", "root_link", "tip_link"});
   Study study;
   study.name = reader.text_or(root["name"], "name", "");
 
@@ -215,6 +215,8 @@ Study parse_study(const std::string& yaml_text, const std::string& origin) {
   study.branch_policy = parse_policy(reader, reader.text_or(root["branch_policy"], "branch_policy", "best"));
   study.acceleration_aware = reader.boolean_or(root["acceleration_aware"], "acceleration_aware", false);
   study.reference_link = reader.text_or(root["reference_link"], "reference_link", "base_link");
+  study.root_link = reader.text_or(root["root_link"], "root_link", "");
+  study.tip_link = reader.text_or(root["tip_link"], "tip_link", "");
   validate_study(study, origin);
   return study;
 }

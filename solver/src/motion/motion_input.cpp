@@ -128,6 +128,7 @@ MotionLimits::MotionLimits(JointVector lower, JointVector upper, JointVector vel
 }
 
 MotionLimits MotionLimits::FromChain(const KinematicChain& chain) {
+  chain.require_acceleration_limits("joint motion (its profiles and transcriptions)");
   std::vector<std::string> names;
   std::vector<bool> prismatic;
   for (const Joint& j : chain.joints()) {

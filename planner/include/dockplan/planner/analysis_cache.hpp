@@ -17,6 +17,8 @@ struct ModelFiles {
   std::filesystem::path urdf;
   std::filesystem::path joint_limits;  ///< solver::find_joint_limits_yaml(urdf)
   std::filesystem::path srdf;          ///< <stem>.srdf beside the URDF, when it exists
+  /// Where `package://` meshes are looked for (solver::ClearanceOptions::package_paths) [none].
+  std::vector<std::filesystem::path> package_paths;
 };
 
 /// The model files that belong to urdf. Throws std::runtime_error when urdf does not exist.

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "dockplan/planner/analysis.hpp"
 #include "dockplan/planner/analysis_cache.hpp"
@@ -21,6 +22,9 @@ struct CachedAnalysisOutcome {
   /// or was for other model files): why; the result was computed again and stored over it.
   std::string rejected_entry;
   bool stored = false;       ///< a computed result was written to the cache
+  /// What the clearance model approximated (solver::ClearanceModel::warnings(), e.g. a mesh
+  /// not found under the package paths), when it was loaded.
+  std::vector<std::string> clearance_warnings;
 };
 
 /// The analysis of study on chain (loaded from model.urdf), its files (write_analysis_files) in
@@ -29,7 +33,7 @@ struct CachedAnalysisOutcome {
 /// against the model files (check_analysis_model); an entry that fails either is recomputed.
 /// A computed result gets the model's hashes and is stored in the cache; a cache that cannot be
 /// written is reported in outcome, never thrown. Without a cache (nullptr) the result is always
-/// computed. The clearance model (model.urdf, model.srdf) is loaded only when the study checks
+/// computed. The clearance model (model.urdf, model.srdf, model.package_paths) is loaded only when the study checks
 /// collisions and the result is computed. Throws what loading and analyze() throw.
 Analysis analyze_cached(const solver::KinematicChain& chain, const ModelFiles& model, const Study& study,
                         const AnalysisOptions& options, const AnalysisCache* cache,
