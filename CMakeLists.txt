@@ -17,6 +17,20 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(DOCKPLAN_BUILD_TESTS "Build the GoogleTest suites" OFF)
 option(DOCKPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 
+# Sanitizers for every target of this build, as -fsanitize= takes them ("thread",
+# "address,undefined") [empty: none]. A sanitizer build gets its own build folder (scripts/test.sh
+# uses build-tsan and build-asan); third-party libraries stay uninstrumented.
+set(DOCKPLAN_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (thread; address,undefined)")
+if(DOCKPLAN_SANITIZE)
+  # -g1: line numbers in reports at a fraction of -g's compile time.
+  add_compile_options(-fsanitize=${DOCKPLAN_SANITIZE} -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${DOCKPLAN_SANITIZE})
+  if(DOCKPLAN_SANITIZE MATCHES "undefined")
+    # Undefined behaviour fails the test that hit it instead of printing and going on.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DockplanDependencies)
 include(DockplanTargets)

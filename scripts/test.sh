@@ -1,9 +1,68 @@
 #!/usr/bin/env bash
-# The whole test suite: set up, build (tests and benchmarks), run every CTest test. The suite runs
-# inside a private network namespace (unshare -n, loopback up) when the machine allows it, and the
-# non-loopback interfaces' tx counters must not grow while it runs.
+# The whole test suite: set up, build (tests and benchmarks), run every CTest test, then the two
+# sanitizer runs. The suite runs inside a private network namespace (unshare -n, loopback up) when
+# the machine allows it, and the non-loopback interfaces' tx counters must not grow while it runs.
+#
+# Usage: scripts/test.sh                                 the suite, then both sanitizer runs
+#        scripts/test.sh --sanitize thread               only the ThreadSanitizer run
+#        scripts/test.sh --sanitize address,undefined    only the AddressSanitizer + UBSan run
+# Each sanitizer run configures its own build folder with -DDOCKPLAN_SANITIZE, builds only the
+# test programs it runs, and runs them (none uses DDS):
+#   thread             build-tsan/  the Ipopt concurrency stress test, the IK and motion suites
+#   address,undefined  build-asan/  the unit suites of solver/ and planner/ and the stress test
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+sanitize=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sanitize) [ $# -ge 2 ] || { echo "test.sh: --sanitize needs a value (thread or address,undefined)" >&2; exit 2; }
+                sanitize="$2"; shift 2 ;;
+    --sanitize=*) sanitize="${1#--sanitize=}"; shift ;;
+    *) echo "test.sh: unknown argument '$1' (usage: scripts/test.sh [--sanitize thread|address,undefined])" >&2
+       exit 2 ;;
+  esac
+done
+case "$sanitize" in
+  ""|thread|address,undefined) ;;
+  *) echo "test.sh: --sanitize = '$sanitize': expected thread or address,undefined" >&2; exit 2 ;;
+esac
+
+jobs="${DOCKPLAN_JOBS:-$(nproc)}"
+
+# sanitizer_run SANITIZERS DIR LABEL_REGEX TARGET...: configure DIR with the sanitizers, build
+# the targets, run the tests whose CTest label matches (a test program that was not built
+# registers only an unlabelled <name>_NOT_BUILT, which the label filter leaves out).
+sanitizer_run() {
+  local sanitizers="$1" dir="$2" labels="$3"
+  shift 3
+  echo "test.sh: -fsanitize=$sanitizers in $dir/: building $*"
+  local start=$SECONDS
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DDOCKPLAN_BUILD_TESTS=ON \
+    -DDOCKPLAN_SANITIZE="$sanitizers" >/dev/null
+  cmake --build "$dir" -j"$jobs" --target "$@"
+  echo "test.sh: -fsanitize=$sanitizers build took $((SECONDS - start)) s"
+  start=$SECONDS
+  ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 1200 -L "$labels"
+  echo "test.sh: -fsanitize=$sanitizers tests took $((SECONDS - start)) s"
+}
+
+run_tsan() {
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+    sanitizer_run thread build-tsan '^(concurrency|motion|solver)$' \
+    concurrency_test motion_test solver_ik_test
+}
+run_asan() {
+  ASAN_OPTIONS="detect_leaks=1 strict_string_checks=1 detect_stack_use_after_return=1" \
+  UBSAN_OPTIONS="print_stacktrace=1 halt_on_error=1" \
+    sanitizer_run address,undefined build-asan '^(concurrency|motion|solver|unit|planner)$' \
+    concurrency_test motion_test solver_ik_test solver_kinematics_test clearance_test \
+    planner_unit_test docking_unit_test plan_lookup_test
+}
+
+if [ "$sanitize" = thread ]; then run_tsan; exit 0; fi
+if [ "$sanitize" = address,undefined ]; then run_asan; exit 0; fi
+
 ./scripts/build.sh -DDOCKPLAN_BUILD_TESTS=ON -DDOCKPLAN_BUILD_BENCHMARKS=ON
 
 tx_packets() {
@@ -16,7 +75,6 @@ tx_packets() {
   echo "$total"
 }
 
-jobs="${DOCKPLAN_JOBS:-$(nproc)}"
 ctest_cmd=(ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600)
 before=$(tx_packets)
 if unshare -n true 2>/dev/null; then
@@ -29,3 +87,6 @@ fi
 after=$(tx_packets)
 # Outside the namespace other processes may send; inside it, our tests cannot reach these counters.
 echo "test.sh: non-loopback tx packets during the suite: $((after - before))"
+
+run_tsan
+run_asan
