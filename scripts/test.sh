@@ -60,6 +60,7 @@ run_asan() {
     planner_unit_test docking_unit_test plan_lookup_test
 }
 
+[ -z "$sanitize" ] || ./scripts/install-deps.sh
 if [ "$sanitize" = thread ]; then run_tsan; exit 0; fi
 if [ "$sanitize" = address,undefined ]; then run_asan; exit 0; fi
 
