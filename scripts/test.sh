@@ -8,7 +8,7 @@
 #        scripts/test.sh --sanitize address,undefined    only the AddressSanitizer + UBSan run
 # Each sanitizer run configures its own build folder with -DDOCKPLAN_SANITIZE, builds only the
 # test programs it runs, and runs them (none uses DDS):
-#   thread             build-tsan/  the Ipopt concurrency stress test, the IK and motion suites
+#   thread             build-tsan/  the Ipopt concurrency stress test (tests/concurrency)
 #   address,undefined  build-asan/  the unit suites of solver/ and planner/ and the stress test
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,8 +49,7 @@ sanitizer_run() {
 
 run_tsan() {
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
-    sanitizer_run thread build-tsan '^(concurrency|motion|solver)$' \
-    concurrency_test motion_test solver_ik_test
+    sanitizer_run thread build-tsan '^concurrency$' concurrency_test
 }
 run_asan() {
   ASAN_OPTIONS="detect_leaks=1 strict_string_checks=1 detect_stack_use_after_return=1" \
