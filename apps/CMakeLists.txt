@@ -10,5 +10,10 @@ endforeach()
 # Default model and studies are looked up in the source tree's models/ unless DOCKPLAN_MODELS_DIR
 # (environment) names another folder.
 target_compile_definitions(dockplan PRIVATE DOCKPLAN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+# `dockplan sweep --mpi` execs dockplan-mpi beside it (built when MPI is found).
+if(MPI_C_FOUND)
+  add_subdirectory(mpi)
+  add_dependencies(dockplan dockplan-mpi)
+endif()
 dockplan_warnings(dockplan)
 install(TARGETS dockplan RUNTIME DESTINATION bin)

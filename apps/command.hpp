@@ -30,5 +30,7 @@ Command add_bridge_command(CLI::App& app);
 Command add_sim_command(CLI::App& app);
 Command add_sim_sweep_command(CLI::App& app);
 Command add_sim_montecarlo_command(CLI::App& app);
+Command add_sweep_command(CLI::App& app);
+Command add_sweep_merge_command(CLI::App& app);
 
 }  // namespace dockplan::apps

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
       dockplan::apps::add_sim_command(app),
       dockplan::apps::add_sim_sweep_command(app),
       dockplan::apps::add_sim_montecarlo_command(app),
+      dockplan::apps::add_sweep_command(app),
+      dockplan::apps::add_sweep_merge_command(app),
   };
 
   try {

@@ -7,6 +7,8 @@ dockplan_module(planner
     nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS
     CGAL::CGAL
+    Boost::headers  # Boost.Random's Sobol sequence (design sweeps)
+    tinyxml2::tinyxml2  # candidate URDFs of design sweeps
     yaml-cpp
     OpenSSL::Crypto
     Threads::Threads)

@@ -11,7 +11,8 @@ PACKAGES=(
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev liborocos-kdl-dev
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   cyclonedds-dev cyclonedds-tools
-  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev libboost-dev
+  libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev googletest libbenchmark-dev librapidcheck-dev
   iproute2 util-linux
 )

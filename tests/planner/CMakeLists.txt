@@ -6,6 +6,7 @@ dockplan_test(planner_unit_test
     optimal_approach_path_test.cpp
     analysis_cache_test.cpp
     analysis_files_test.cpp
+    design_sweep_test.cpp
   DEPENDS dockplan::planner
   LABELS unit)
 
