@@ -124,7 +124,9 @@ TEST_F(SweepFile, SampledCandidatesStayInTheirBoxAndAreSeeded) {
       strata.insert(static_cast<int>((c[0] - 0.1) / 0.2 * 32));
     }
     // A Latin hypercube puts exactly one of 32 points in each of 32 strata of a dimension.
-    if (method == "latin_hypercube") EXPECT_EQ(strata.size(), 32u);
+    if (method == "latin_hypercube") {
+      EXPECT_EQ(strata.size(), 32u);
+    }
   }
 }
 
@@ -141,7 +143,9 @@ TEST_F(SweepFile, CandidateModelCarriesItsValuesAndNothingElse) {
   EXPECT_NEAR(chain.joint(0).limits.acceleration, 3.14159265358979, 1e-12);
   for (int k = 1; k < chain.dof(); ++k) {
     EXPECT_TRUE(chain.joint(k).X_PJ.isApprox(base.joint(k).X_PJ)) << k;
-    if (k != 2) EXPECT_DOUBLE_EQ(chain.joint(k).limits.velocity, base.joint(k).limits.velocity) << k;
+    if (k != 2) {
+      EXPECT_DOUBLE_EQ(chain.joint(k).limits.velocity, base.joint(k).limits.velocity) << k;
+    }
   }
   EXPECT_TRUE(std::filesystem::exists(dir_ / "c" / "reference_5dof.srdf"));
 }
