@@ -12,9 +12,9 @@
 #include "atomic_file.hpp"
 #include "dockplan/planner/analysis_cache.hpp"
 #include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/planner/cached_analysis.hpp"
 #include "dockplan/planner/design_sweep.hpp"
 #include "dockplan/planner/dockability_analysis.hpp"
-#include "dockplan/solver/collision/clearance.hpp"
 #include "dockplan/solver/kinematics/kinematic_chain.hpp"
 
 namespace dockplan::planner {
@@ -87,21 +87,11 @@ CandidateResult analyze_candidate(const DesignSweep& sweep, std::size_t index, c
   const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf);
   AnalysisOptions analysis_options;
   analysis_options.threads = options.threads;
-  const auto analysis_dir = dir / "analysis";
   const AnalysisCache cache;
-  const std::string key = analysis_cache_key(files, sweep.study, analysis_options);
-  if (options.use_cache && cache.restore(key, analysis_dir)) {
-    if (options.progress) options.progress(candidate_id(index) + ": reused the cached analysis");
-    return summarise(sweep, index, read_analysis_file(analysis_dir / "analysis.json"), chain);
-  }
-  std::optional<solver::ClearanceModel> clearance;
-  if (sweep.study.collision_checking) clearance = solver::ClearanceModel::Load(chain, files.urdf);
-  Analysis analysis = analyze(chain, clearance ? &*clearance : nullptr, sweep.study, analysis_options);
-  analysis.model_sha256 = file_sha256(files.urdf);
-  analysis.limits_sha256 = files.joint_limits.empty() ? "" : file_sha256(files.joint_limits);
-  const auto names = write_analysis_files(analysis, analysis_dir);
-  if (options.use_cache) cache.store(key, analysis_dir, names);
-  if (options.progress) options.progress(candidate_id(index) + ": analysed");
+  CachedAnalysisOutcome outcome;
+  const Analysis analysis = analyze_cached(chain, files, sweep.study, analysis_options, options.use_cache ? &cache : nullptr,
+                                           dir / "analysis", &outcome);
+  if (options.progress) options.progress(candidate_id(index) + (outcome.restored ? ": reused the cached analysis" : ": analysed"));
   return summarise(sweep, index, analysis, chain);
 }
 

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <string>
 #include <utility>
+
+#include <fmt/format.h>
 
 #include "dockplan/solver/motion/synchronized_profile.hpp"
 #include "ipopt_application.hpp"
@@ -46,7 +47,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   if (validate(limits_, input, &message) != MotionResult::kOk) {
     return fail(output, MotionResult::kInvalidInput, message);
   }
-  const bool jerk_limited = limits_.jerk.size() != 0;
+  const bool jerk_limited = limits_.jerk().size() != 0;
   if (jerk_limited && options_.formulation != Formulation::kCondensed) {
     return fail(output, MotionResult::kInvalidInput,
                 "limits.jerk: jerk limits need formulation kCondensed");
@@ -88,7 +89,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
     // The jerk-free profile, slowed down by the time its steepest acceleration ramp takes (a/j):
     // the same path with accelerations scaled by 1/s², nearer to what the jerk limits allow.
     double ramp = 0.0;
-    for (int i = 0; i < n; ++i) ramp = std::max(ramp, limits_.acceleration[i] / limits_.jerk[i]);
+    for (int i = 0; i < n; ++i) ramp = std::max(ramp, limits_.acceleration()[i] / limits_.jerk()[i]);
     const double s = (problem.T_start + ramp) / problem.T_start;
     problem.T_start *= s;
     problem.v_start /= s;
@@ -115,8 +116,7 @@ MotionResult TimeOptimalMotion::solve(const MotionInput& input, MotionOutput* ou
   const double miss = std::max((q_end - input.qf).cwiseAbs().maxCoeff(),
                                (v_end - vf).cwiseAbs().maxCoeff());
   if (miss > 1e-6) {
-    char text[96];
-    std::snprintf(text, sizeof text, "the solution ends %.3g away from the target state", miss);
+    std::string text = fmt::format("the solution ends {:.3g} away from the target state", miss);
     return fail(output, MotionResult::kSolverFailed, text);
   }
   if (!output->limits.ok) {
