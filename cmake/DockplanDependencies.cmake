@@ -12,6 +12,8 @@ find_package(fcl REQUIRED)
 # Collision meshes (STL, DAE, OBJ) for FCL BVH models.
 find_package(assimp 5 REQUIRED)
 find_package(tinyxml2 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(MPI COMPONENTS C)  # optional: `dockplan sweep --mpi` (OpenMPI from Debian)
 find_package(orocos_kdl REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)

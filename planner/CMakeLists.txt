@@ -8,6 +8,8 @@ dockplan_module(planner
     fmt::fmt  # docking_controller.hpp formats into its fixed buffers
   PRIVATE_DEPENDS
     CGAL::CGAL
+    Boost::headers  # Boost.Random's Sobol sequence (design sweeps)
+    tinyxml2::tinyxml2  # candidate URDFs of design sweeps
     yaml-cpp
     OpenSSL::Crypto
     Threads::Threads)

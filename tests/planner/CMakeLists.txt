@@ -7,6 +7,7 @@ dockplan_test(planner_unit_test
     analysis_cache_test.cpp
     analysis_files_test.cpp
     cached_analysis_test.cpp
+    design_sweep_test.cpp
   DEPENDS dockplan::planner
   LABELS unit)
 
