@@ -84,7 +84,10 @@ CandidateResult analyze_candidate(const DesignSweep& sweep, std::size_t index, c
   const auto dir = out / "candidates" / candidate_id(index);
   const auto urdf = write_candidate_model(sweep, index, dir);
   const ModelFiles files = find_model_files(urdf);
-  const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf);
+  solver::ChainOptions chain_options;
+  chain_options.root_link = sweep.study.root_link;
+  chain_options.tip_link = sweep.study.tip_link;
+  const auto chain = solver::KinematicChain::FromUrdfFile(files.urdf, chain_options);
   AnalysisOptions analysis_options;
   analysis_options.threads = options.threads;
   const AnalysisCache cache;
