@@ -111,8 +111,12 @@ std::string candidate_id(int index) {
 // others still work; they are appended to waits and the next message is taken.
 std::string receive_text(int* source, int* tag, std::vector<double>* waits, int* stats) {
   while (true) {
+    // Polled, not MPI_Probe: OpenMPI's blocking probe spins, and rank 0's own analysis needs that
+    // core. A message waits at most one poll interval (0.2 ms, well under 1 % of a candidate).
     MPI_Status status;
-    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    for (int ready = 0; MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &ready, &status), !ready;) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
     const bool is_stats = status.MPI_TAG == kTagStats;
     int count = 0;
     MPI_Get_count(&status, is_stats ? MPI_DOUBLE : MPI_CHAR, &count);
