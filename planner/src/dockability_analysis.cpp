@@ -44,16 +44,6 @@ struct DirectionWork {
   std::vector<PathState> paths;
 };
 
-// The DS reference point, with the study key to change when the link is not there.
-Eigen::Vector3d reference_point(const solver::KinematicChain& chain, const Study& study) {
-  try {
-    return chain.X_R_fixed(study.reference_link).translation();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("study reference_link: '" + study.reference_link + "': " + e.what() +
-                                "; set reference_link in the study to one of them");
-  }
-}
-
 // Acceleration limits are needed only by the acceleration-aware metric.
 const solver::KinematicChain& checked(const solver::KinematicChain& chain, const Study& study) {
   if (study.acceleration_aware) chain.require_acceleration_limits("the study's acceleration_aware metric");
@@ -68,7 +58,7 @@ class Analyzer {
         study_(study),
         options_(options),
         solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study, options)),
-        p_DR_(reference_point(chain, study)),
+        p_DR_(study_reference_point(study, chain)),
         origin_(chain.joint(0).X_PJ.translation()),
         reach_(solver::reach_upper_bound(chain)),
         started_(std::chrono::steady_clock::now()) {

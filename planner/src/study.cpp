@@ -284,13 +284,22 @@ void validate_study(const Study& study, const std::string& origin, const std::st
   if (study.reference_link.empty()) throw StudyError(origin + ": " + key("reference_link") + ": must not be empty");
 }
 
+Eigen::Vector3d study_reference_point(const Study& study, const solver::KinematicChain& chain) {
+  try {
+    return chain.X_R_fixed(study.reference_link).translation();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("study reference_link: '" + study.reference_link + "': " + e.what() +
+                                "; set reference_link in the study to one of them");
+  }
+}
+
 double study_extent_bound(const Study& study, const solver::KinematicChain& chain) {
   // Every path farther than R + δ from the reference point (R: the sound reach bound from the
   // first joint's origin, δ: that origin's distance from the reference point) passes the arm
   // out of reach, and the metric counts a neighbour outside the grid as out of reach too: a
   // grid beyond R + δ changes no answer. Twice that leaves room for figures of the arm's
   // surroundings while keeping the run within four times the paths it needs.
-  const Eigen::Vector3d p_DR = chain.X_R_fixed(study.reference_link).translation();
+  const Eigen::Vector3d p_DR = study_reference_point(study, chain);
   const double delta = (chain.joint(0).X_PJ.translation() - p_DR).norm();
   return 2.0 * (solver::reach_upper_bound(chain) + delta);
 }

@@ -67,7 +67,7 @@ dockplan_cli_exit(motion_from_outside_limits_rad CODE 1 ARGS motion --rad --from
 dockplan_cli_exit(motion_v0_beyond_velocity CODE 1 ARGS motion --from ${zero} --to 10 0 0 0 0 --v0 100 0 0 0 0
   PASS "--v0\\[1\\] \\(slew\\) = 100°/s, outside \\[-45.8366°/s, 45.8366°/s\\]")
 dockplan_cli_exit(motion_v0_cannot_brake CODE 1 ARGS motion --from 145 0 0 0 0 --to ${zero} --v0 45 0 0 0 0
-  PASS "--v0\\[1\\] \\(slew\\) = 45°/s: braking at 114.592°/s² from --from\\[1\\] = 145° stops at 153.8")
+  PASS "--v0\\[1\\] \\(slew\\) = 45°/s: braking at 114.592°/s² from --from\\[1\\] \\(slew\\) = 145° stops at 153.8")
 dockplan_cli_exit(motion_jerk_not_positive CODE 1 ARGS motion --from ${zero} --to 10 0 0 0 0 --jerk 1000 0 1000 1000 1000
   PASS "--jerk\\[2\\] \\(shoulder\\) = 0°/s³: must be finite and > 0")
 dockplan_cli_exit(motion_jerk_full_state CODE 1
@@ -83,8 +83,11 @@ dockplan_cli_exit(serve_analysis_not_json CODE 1 ARGS serve --analysis ${models}
   PASS "quick.yaml: not JSON: .* at line 1, column [0-9]+; expected an analysis.json" FAIL "json.exception")
 
 # No pose: which constraint bound the nearest attempt; exit code 3 (answered no).
-dockplan_cli_exit(ik_not_found_says_why CODE 3 ARGS ik --heading 180 --pitch 0 --offset 0.9 0.9
-  PASS "no docking pose: (out of reach|joint limits|collision): no seed converged; the nearest attempt stops [0-9.]+ m from the path")
+dockplan_cli_exit(ik_not_found_says_why CODE 3 ARGS ik --heading 180 --pitch 0 --offset 0.7 0.7
+  PASS "no docking pose: joint limits: no seed converged; the nearest attempt stops [0-9.]+ m from the path .* with shoulder at")
+# (0.9, 0.9) passes beyond the sound reach bound: refused before any seed, saying so.
+dockplan_cli_exit(ik_beyond_reach_says_why CODE 3 ARGS ik --heading 180 --pitch 0 --offset 0.9 0.9
+  PASS "no docking pose: out of reach: the path passes farther from the first joint than any configuration reaches")
 dockplan_cli_exit(ik_no_pose_exit_code CODE 3 ARGS ik --heading 180 --pitch 0 --offset 3 0)
 dockplan_cli_test(ik_no_negative_zero ARGS ik --heading 180 --pitch 0 --offset 0 0.1
   PASS "1 docking pose:" FAIL "-0\\.0000")

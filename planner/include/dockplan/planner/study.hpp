@@ -96,6 +96,11 @@ Study parse_study(const std::string& yaml_text, const std::string& origin);
 /// <= π, a reference link. Throws StudyError "<origin>: <prefix><key> = <value>: <rule>".
 void validate_study(const Study& study, const std::string& origin, const std::string& prefix = "");
 
+/// The DS reference point: the origin of study.reference_link in the chain's root frame. Throws
+/// std::invalid_argument naming the study key and the links fixed to the root when the link is
+/// not one of them.
+Eigen::Vector3d study_reference_point(const Study& study, const solver::KinematicChain& chain);
+
 /// The largest grid.extent_m a study may have on chain, m: twice the farthest offset at which a
 /// path can still pass within the arm's sound reach bound (solver::reach_upper_bound) of its first
 /// joint, seen from the study's reference point. Throws std::invalid_argument when the chain has
