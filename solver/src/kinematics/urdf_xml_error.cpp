@@ -19,6 +19,8 @@ std::string_view what_is_wrong(tinyxml2::XMLError error) {
     case tinyxml2::XML_ERROR_PARSING_CDATA: return "a CDATA section is not closed";
     case tinyxml2::XML_ERROR_PARSING_DECLARATION: return "the <?xml ...?> declaration is not well formed";
     case tinyxml2::XML_ERROR_PARSING_UNKNOWN: return "a <!...> construct is not well formed";
+    // tinyxml2 9 reports an element still open at the end of the file as a plain parsing error.
+    case tinyxml2::XML_ERROR_PARSING: return "an element is still open at the end of the file (is the file cut short?)";
     default: return "not well-formed XML";
   }
 }
