@@ -1,7 +1,7 @@
 #pragma once
 // Between the setpoint stream and a device: every setpoint is validated (names, sizes, NaN,
 // limits) before the device can see it, and when the stream stops the watchdog holds the device,
-// decelerating within its acceleration limits (an instant stop faults real drives; notes/servoing.md).
+// decelerating within its acceleration limits (an instant stop faults real drives).
 
 #include <cstdint>
 #include <string>

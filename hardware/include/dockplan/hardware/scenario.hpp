@@ -39,7 +39,7 @@ struct GantryConfig {
 };
 
 /// The acoustic positioning the vehicle's state comes from; defaults in brackets (Stonefish's
-/// USBL figures, notes/servoing.md).
+/// USBL sensor's figures).
 struct SensorConfig {
   enum class Mode {
     kUsbl,    ///< position only, from range and bearing to a transducer on the DS
