@@ -2,8 +2,8 @@
 // The online limit step (Ruckig-style contract): once per control cycle, from the current commanded
 // state toward a possibly moving target, the next state under position, velocity and acceleration
 // limits, and jerk limits when the MotionLimits carry them. Each step follows the time-optimal acceleration-limited profile to the target's moving
-// state (the target velocity is fed forward, so a drifting target is tracked without stop-and-go,
-// the failure servo users report most), then a safety filter makes
+// state (the target velocity is fed forward, so a drifting target is tracked without
+// stop-and-go), then a safety filter makes
 // sure every joint can still brake before its position limits whatever comes next.
 
 #include <array>
