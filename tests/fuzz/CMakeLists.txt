@@ -26,11 +26,11 @@ set(kinematics
   solver/src/kinematics/approach_geometry.cpp solver/src/kinematics/joint.cpp
   solver/src/kinematics/joint_distance.cpp solver/src/kinematics/joint_limits_yaml.cpp
   solver/src/kinematics/kinematic_chain.cpp solver/src/kinematics/reach.cpp
-  solver/src/kinematics/urdf_chain_loader.cpp)
+  solver/src/kinematics/urdf_chain_loader.cpp solver/src/kinematics/urdf_xml_error.cpp)
 set(collision
   solver/src/collision/clearance_model.cpp solver/src/collision/clearance_model_load.cpp
-  solver/src/collision/clearance_srdf.cpp)
-set(kinematics_libs PkgConfig::URDFDOM yaml-cpp Eigen3::Eigen fmt::fmt)
+  solver/src/collision/clearance_srdf.cpp solver/src/collision/clearance_mesh.cpp)
+set(kinematics_libs PkgConfig::URDFDOM yaml-cpp Eigen3::Eigen fmt::fmt tinyxml2::tinyxml2)
 set(fuzz_includes
   ${PROJECT_SOURCE_DIR}/solver/include ${PROJECT_SOURCE_DIR}/solver/src
   ${PROJECT_SOURCE_DIR}/planner/include ${PROJECT_SOURCE_DIR}/planner/src
@@ -57,7 +57,7 @@ function(dockplan_fuzz_target name)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
-dockplan_fuzz_target(urdf SOURCES ${collision} LIBS fuzz_kinematics ${kinematics_libs} fcl tinyxml2::tinyxml2)
+dockplan_fuzz_target(urdf SOURCES ${collision} LIBS fuzz_kinematics ${kinematics_libs} fcl assimp::assimp)
 dockplan_fuzz_target(joint_limits SOURCES solver/src/kinematics/joint_limits_yaml.cpp LIBS yaml-cpp)
 dockplan_fuzz_target(srdf SOURCES solver/src/collision/clearance_srdf.cpp LIBS tinyxml2::tinyxml2 Eigen3::Eigen)
 dockplan_fuzz_target(study SOURCES planner/src/study.cpp LIBS fuzz_kinematics ${kinematics_libs})
