@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "dockplan/planner/analysis_files.hpp"
+#include "xml_text.hpp"
 
 namespace dockplan::planner {
 namespace {
@@ -18,23 +19,7 @@ namespace {
 constexpr int kLevels = 24;  // colour steps of the red → green scale
 constexpr const char* kNoPose = "#c8c8c8";
 
-// Text from files (model and study names) as SVG character data: a name holding <, & or quotes
-// would otherwise end the element or break the document.
-std::string xml_text(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+using internal::xml_text;
 
 // Red (0) → yellow → green (1), as the paper's Fig. 4.
 std::string scale_colour(double t) {

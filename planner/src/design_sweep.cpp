@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include <boost/random/sobol.hpp>
+#include <fmt/format.h>
 #include <tinyxml2.h>
 #include <yaml-cpp/yaml.h>
 
@@ -362,10 +363,7 @@ void check_limit_order(const DesignSweep& sweep, const SweepReader& r) {
 
 }  // namespace
 
-std::string candidate_id(std::size_t index) {
-  std::string digits = std::to_string(index);
-  return "c" + std::string(digits.size() < 4 ? 4 - digits.size() : 0, '0') + digits;
-}
+std::string candidate_id(std::size_t index) { return fmt::format("c{:04}", index); }
 
 DesignSweep load_sweep(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -7,9 +7,11 @@
 #include <map>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.hpp"
+#include "xml_text.hpp"
 #include "dockplan/planner/analysis_cache.hpp"
 #include "dockplan/planner/analysis_files.hpp"
 #include "dockplan/planner/cached_analysis.hpp"
@@ -256,20 +258,6 @@ std::vector<double> ticks(double lo, double hi) {
   return t;
 }
 
-std::string xml_escaped(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string svg_text(const DesignSweep& sweep, const std::vector<CandidateResult>& results,
                      const std::vector<std::size_t>& front, std::size_t best) {
   constexpr double W = 640, H = 440, L = 80, R = 20, T = 50, B = 60;
@@ -289,7 +277,7 @@ std::string svg_text(const DesignSweep& sweep, const std::vector<CandidateResult
   };
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s << "<text x=\"" << L << "\" y=\"20\" font-size=\"14\">" << xml_escaped(sweep.name) << ": guaranteed offset ("
+  s << "<text x=\"" << L << "\" y=\"20\" font-size=\"14\">" << internal::xml_text(sweep.name) << ": guaranteed offset ("
     << objective_name(sweep.objective) << ", worst direction) vs " << cost_name(sweep.cost) << "</text>\n";
   s << "<text x=\"" << L << "\" y=\"38\" fill=\"#555\">" << results.size()
     << " candidates; Pareto front in red, best design circled</text>\n";
@@ -392,11 +380,7 @@ std::vector<std::size_t> shard_candidates(const DesignSweep& sweep, SweepShard s
 }
 
 std::string shard_file_name(SweepShard shard) {
-  auto padded = [](int v) {
-    const std::string digits = std::to_string(v);
-    return std::string(digits.size() < 4 ? 4 - digits.size() : 0, '0') + digits;
-  };
-  return "shard-" + padded(shard.k) + "-of-" + padded(shard.n) + ".json";
+  return fmt::format("shard-{:04}-of-{:04}.json", shard.k, shard.n);
 }
 
 void write_shard(const DesignSweep& sweep, SweepShard shard, const std::vector<CandidateResult>& results,
