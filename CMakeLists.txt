@@ -16,10 +16,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # both on.
 option(DOCKPLAN_BUILD_TESTS "Build the GoogleTest suites" OFF)
 option(DOCKPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
-# A build of its own (scripts/fuzz.sh: clang, sanitizers, build-fuzz/): the libFuzzer targets.
+# The libFuzzer targets of tests/fuzz: clang only, in a sanitizer build (scripts/fuzz.sh and
+# scripts/test.sh share build-asan/, clang with address,undefined, for these and the unit suites).
 option(DOCKPLAN_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
-if(DOCKPLAN_BUILD_FUZZ AND DOCKPLAN_BUILD_TESTS)
-  message(FATAL_ERROR "DOCKPLAN_BUILD_FUZZ is a build of its own (scripts/fuzz.sh): turn DOCKPLAN_BUILD_TESTS off")
+if(DOCKPLAN_BUILD_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "DOCKPLAN_BUILD_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
 
 # Sanitizers for every target of this build, as -fsanitize= takes them ("thread",
@@ -54,6 +55,7 @@ endif()
 if(DOCKPLAN_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
-if(DOCKPLAN_BUILD_FUZZ)
+# With the tests on, tests/ adds tests/fuzz itself.
+if(DOCKPLAN_BUILD_FUZZ AND NOT DOCKPLAN_BUILD_TESTS)
   add_subdirectory(tests/fuzz)
 endif()

@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # The whole test suite: set up, build (tests and benchmarks), run every CTest test, then the
-# ThreadSanitizer run. The suite runs inside a private network namespace (unshare -n, loopback up) when
-# the machine allows it, and the non-loopback interfaces' tx counters must not grow while it runs.
+# sanitizer runs and the fuzzing. The suite runs inside a private network namespace (unshare -n,
+# loopback up) when the machine allows it, and the non-loopback interfaces' tx counters must not
+# grow while it runs.
 #
-# Usage: scripts/test.sh                                 the suite, then the ThreadSanitizer run
+# Usage: scripts/test.sh                                 the suite, then every run below
 #        scripts/test.sh --sanitize thread               only the ThreadSanitizer run
-#        scripts/test.sh --sanitize address,undefined    only the AddressSanitizer + UBSan run
+#        scripts/test.sh --sanitize address,undefined    only the ASan + UBSan run and the fuzzing
 # Each sanitizer run configures its own build folder with -DDOCKPLAN_SANITIZE, builds only the
-# test programs it runs, and runs them (none uses DDS):
+# programs it runs, and runs them (none uses DDS):
 #   thread             build-tsan/  the Ipopt concurrency stress test (tests/concurrency)
-#   address,undefined  build-asan/  the unit suites of solver/ and planner/ and the stress test
+#   address,undefined  build-asan/  clang: the unit suites of solver/ and planner/ and the stress
+#                                   test (LeakSanitizer on), then scripts/fuzz.sh 20 in the same
+#                                   folder: each libFuzzer target for 20 s, a crash fails
+# Third-party reports are suppressed one by one, each with its reason, in tests/sanitizers/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -30,38 +34,51 @@ esac
 
 jobs="${DOCKPLAN_JOBS:-$(nproc)}"
 
-# sanitizer_run SANITIZERS DIR LABEL_REGEX TARGET...: configure DIR with the sanitizers, build
-# the targets, run the tests whose CTest label matches (a test program that was not built
-# registers only an unlabelled <name>_NOT_BUILT, which the label filter leaves out).
+# sanitizer_run SANITIZERS DIR LABEL_REGEX TARGET... [-- CMAKE_OPTION...]: configure DIR with the
+# sanitizers, build the targets, run the tests whose CTest label matches (a test program that was
+# not built registers only an unlabelled <name>_NOT_BUILT, which the label filter leaves out).
 sanitizer_run() {
   local sanitizers="$1" dir="$2" labels="$3"
   shift 3
-  echo "test.sh: -fsanitize=$sanitizers in $dir/: building $*"
+  local targets=() options=()
+  while [ $# -gt 0 ] && [ "$1" != -- ]; do targets+=("$1"); shift; done
+  [ $# -eq 0 ] || { shift; options=("$@"); }
+  echo "test.sh: -fsanitize=$sanitizers in $dir/: building ${targets[*]}"
   local start=$SECONDS
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DDOCKPLAN_BUILD_TESTS=ON \
-    -DDOCKPLAN_SANITIZE="$sanitizers" >/dev/null
-  cmake --build "$dir" -j"$jobs" --target "$@"
+    -DDOCKPLAN_SANITIZE="$sanitizers" "${options[@]}" >/dev/null
+  cmake --build "$dir" -j"$jobs" --target "${targets[@]}"
   echo "test.sh: -fsanitize=$sanitizers build took $((SECONDS - start)) s"
   start=$SECONDS
   ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 1200 -L "$labels"
   echo "test.sh: -fsanitize=$sanitizers tests took $((SECONDS - start)) s"
 }
 
+supp="$PWD/tests/sanitizers"
 run_tsan() {
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
     sanitizer_run thread build-tsan '^concurrency$' concurrency_test
 }
+# One clang build for the unit suites and the fuzz targets (scripts/fuzz.sh uses the same
+# configuration), so that the libraries compile once.
 run_asan() {
   ASAN_OPTIONS="detect_leaks=1 strict_string_checks=1 detect_stack_use_after_return=1" \
-  UBSAN_OPTIONS="print_stacktrace=1 halt_on_error=1" \
+  LSAN_OPTIONS="suppressions=$supp/lsan.supp print_suppressions=0" \
+  UBSAN_OPTIONS="suppressions=$supp/ubsan.supp print_stacktrace=1 halt_on_error=1" \
     sanitizer_run address,undefined build-asan '^(concurrency|motion|solver|unit|planner)$' \
     concurrency_test motion_test solver_ik_test solver_kinematics_test clearance_test \
-    planner_unit_test docking_unit_test plan_lookup_test
+    planner_unit_test docking_unit_test plan_lookup_test fuzz_targets \
+    -- -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DDOCKPLAN_BUILD_FUZZ=ON
+}
+run_fuzz() {
+  local start=$SECONDS
+  ./scripts/fuzz.sh 20
+  echo "test.sh: fuzzing took $((SECONDS - start)) s"
 }
 
 [ -z "$sanitize" ] || ./scripts/install-deps.sh
 if [ "$sanitize" = thread ]; then run_tsan; exit 0; fi
-if [ "$sanitize" = address,undefined ]; then run_asan; exit 0; fi
+if [ "$sanitize" = address,undefined ]; then run_asan; run_fuzz; exit 0; fi
 
 ./scripts/build.sh -DDOCKPLAN_BUILD_TESTS=ON -DDOCKPLAN_BUILD_BENCHMARKS=ON
 
@@ -89,5 +106,5 @@ after=$(tx_packets)
 echo "test.sh: non-loopback tx packets during the suite: $((after - before))"
 
 run_tsan
-# Not yet in this default run, each to be added once it has run clean end to end here:
-# ./scripts/test.sh --sanitize address,undefined, and ./scripts/fuzz.sh 20.
+run_asan
+run_fuzz

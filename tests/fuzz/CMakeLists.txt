@@ -1,14 +1,14 @@
 # Fuzz targets for every file parser and DDS sample check (tests/fuzz/fuzz_targets.hpp).
 #
-# In the normal suite (DOCKPLAN_BUILD_TESTS): fuzz_corpus_test runs every file of
+# In the suite (DOCKPLAN_BUILD_TESTS): fuzz_corpus_test runs every file of
 # tests/fuzz/corpus/<target>/ through its target, so the seeds and every input that once crashed
-# stay answered. In the fuzz build (DOCKPLAN_BUILD_FUZZ, clang, scripts/fuzz.sh): one libFuzzer
-# executable fuzz_<target> per target, compiled from the harness and only the sources that
-# target exercises (not the whole modules: the IK and motion code would triple the build), with
-# the address and undefined-behaviour sanitizers.
+# stay answered. With DOCKPLAN_BUILD_FUZZ (clang; scripts/fuzz.sh, in build-asan/ beside the
+# sanitized unit suites): one libFuzzer executable fuzz_<target> per target, compiled from the
+# harness and its own copy of only the sources that target exercises, so that coverage
+# instrumentation (-fsanitize=fuzzer-no-link) stays out of the libraries the unit suites run.
 set(fuzz_targets urdf joint_limits srdf study scenario analysis_json dds_samples)
 
-if(NOT DOCKPLAN_BUILD_FUZZ)
+if(DOCKPLAN_BUILD_TESTS)
   set(harnesses)
   foreach(target ${fuzz_targets})
     list(APPEND harnesses fuzz_${target}.cpp)
@@ -19,9 +19,16 @@ if(NOT DOCKPLAN_BUILD_FUZZ)
     LABELS unit)
   # The harnesses use module-private headers (collision/clearance_body.hpp), as the modules do.
   target_include_directories(fuzz_corpus_test PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
+endif()
+if(NOT DOCKPLAN_BUILD_FUZZ)
   return()
 endif()
 
+# Coverage for libFuzzer and the address and undefined-behaviour sanitizers (on already when the
+# build has DOCKPLAN_SANITIZE=address,undefined); assertions stay on (Eigen's bounds checks among
+# them) whatever the build type.
+set(fuzz_flags -fsanitize=fuzzer-no-link -fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -UNDEBUG -fno-omit-frame-pointer)
 set(kinematics
   solver/src/kinematics/approach_geometry.cpp solver/src/kinematics/joint.cpp
   solver/src/kinematics/joint_distance.cpp solver/src/kinematics/joint_limits_yaml.cpp
@@ -39,6 +46,7 @@ set(fuzz_includes
 # The chain, compiled once for the targets that load one.
 list(TRANSFORM kinematics PREPEND ${PROJECT_SOURCE_DIR}/)
 add_library(fuzz_kinematics OBJECT ${kinematics})
+target_compile_options(fuzz_kinematics PRIVATE ${fuzz_flags})
 target_include_directories(fuzz_kinematics PRIVATE ${fuzz_includes})
 target_link_libraries(fuzz_kinematics PRIVATE ${kinematics_libs})
 
@@ -54,7 +62,8 @@ function(dockplan_fuzz_target name)
                              DOCKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(fuzz_${name} PRIVATE ${fuzz_includes})
   target_link_libraries(fuzz_${name} PRIVATE ${ARG_LIBS})
-  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_options(fuzz_${name} PRIVATE ${fuzz_flags})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer -fsanitize=address,undefined)
 endfunction()
 
 dockplan_fuzz_target(urdf SOURCES ${collision} LIBS fuzz_kinematics ${kinematics_libs} fcl assimp::assimp)
