@@ -8,8 +8,10 @@
 #        scripts/test.sh --sanitize thread               only the ThreadSanitizer run
 #        scripts/test.sh --sanitize address,undefined    only the ASan + UBSan run and the fuzzing
 # Each sanitizer run configures its own build folder with -DDOCKPLAN_SANITIZE, builds only the
-# programs it runs, and runs them (none uses DDS):
-#   thread             build-tsan/  the Ipopt concurrency stress test (tests/concurrency)
+# programs it runs, and runs them in a private network namespace like the suite:
+#   thread             build-tsan/  the Ipopt concurrency stress test (tests/concurrency), the
+#                                   on-demand planner and the docking controller's threads;
+#                                   with --sanitize thread also the DDS plan service test
 #   address,undefined  build-asan/  clang: the unit suites of solver/ and planner/ and the stress
 #                                   test (LeakSanitizer on), then scripts/fuzz.sh 20 in the same
 #                                   folder: each libFuzzer target for 20 s, a crash fails
@@ -50,14 +52,29 @@ sanitizer_run() {
   cmake --build "$dir" -j"$jobs" --target "${targets[@]}"
   echo "test.sh: -fsanitize=$sanitizers build took $((SECONDS - start)) s"
   start=$SECONDS
-  ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 1200 -L "$labels"
+  in_private_network ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 1200 -L "$labels"
   echo "test.sh: -fsanitize=$sanitizers tests took $((SECONDS - start)) s"
 }
 
+# in_private_network COMMAND...: COMMAND in a network namespace of its own with only loopback up,
+# when the machine allows it (DDS tests then reach no other host).
+in_private_network() {
+  if unshare -n true 2>/dev/null; then
+    unshare -n bash -c 'ip link set lo up && exec "$@"' _ "$@"
+  else
+    echo "test.sh: unshare -n is not allowed here; running on the host's loopback"
+    "$@"
+  fi
+}
+
 supp="$PWD/tests/sanitizers"
+# In the default run: the stress test, the on-demand planner and the docking controller's threads
+# (no DDS). On its own (--sanitize thread) also the DDS plan service with its on-demand solves.
 run_tsan() {
-  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
-    sanitizer_run thread build-tsan '^concurrency$' concurrency_test
+  local targets=(concurrency_test on_demand_planner_test docking_loop_test) labels='^(concurrency|integration)$'
+  if [ "${1:-}" = with-dds ]; then targets+=(plan_service_test); labels='^(concurrency|integration|dds)$'; fi
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$supp/tsan.supp" \
+    sanitizer_run thread build-tsan "$labels" "${targets[@]}"
 }
 # One clang build for the unit suites and the fuzz targets (scripts/fuzz.sh uses the same
 # configuration), so that the libraries compile once.
@@ -77,7 +94,7 @@ run_fuzz() {
 }
 
 [ -z "$sanitize" ] || ./scripts/install-deps.sh
-if [ "$sanitize" = thread ]; then run_tsan; exit 0; fi
+if [ "$sanitize" = thread ]; then run_tsan with-dds; exit 0; fi
 if [ "$sanitize" = address,undefined ]; then run_asan; run_fuzz; exit 0; fi
 
 ./scripts/build.sh -DDOCKPLAN_BUILD_TESTS=ON -DDOCKPLAN_BUILD_BENCHMARKS=ON
@@ -92,15 +109,9 @@ tx_packets() {
   echo "$total"
 }
 
-ctest_cmd=(ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600)
 before=$(tx_packets)
-if unshare -n true 2>/dev/null; then
-  echo "test.sh: running the suite in a private network namespace"
-  unshare -n bash -c 'ip link set lo up && exec "$@"' _ "${ctest_cmd[@]}"
-else
-  echo "test.sh: unshare -n is not allowed here; running on the host's loopback"
-  "${ctest_cmd[@]}"
-fi
+echo "test.sh: running the suite (in a private network namespace when allowed)"
+in_private_network ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600
 after=$(tx_packets)
 # Outside the namespace other processes may send; inside it, our tests cannot reach these counters.
 echo "test.sh: non-loopback tx packets during the suite: $((after - before))"
