@@ -1,5 +1,6 @@
 #include "dockplan/hardware/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -34,6 +35,8 @@ void validate(const Scenario& s, const std::string& o) {
         "must be in (0, 5]");
   check(o, "path.lateral_velocity_mps", p.lateral_velocity_mps, std::abs(p.lateral_velocity_mps) <= 5.0,
         "must be in [-5, 5]");
+  check(o, "path.drift_start_s", p.drift_start_s, p.drift_start_s >= 0.0 && p.drift_start_s <= 3600.0,
+        "must be in [0, 3600]");
   check(o, "path.start_distance_m", p.start_distance_m, p.start_distance_m > 0.0, "must be > 0");
   check(o, "path.sway_amplitude_m", p.sway_amplitude_m, p.sway_amplitude_m >= 0.0, "must be >= 0");
   check(o, "path.sway_period_s", p.sway_period_s, p.sway_period_s > 0.0, "must be > 0");
@@ -79,12 +82,13 @@ std::array<double, 3> triple(const internal::YamlFields& f, const YAML::Node& no
 void read_path(const internal::YamlFields& f, const YAML::Node& n, VehiclePath* p) {
   if (!n) f.fail("path", "missing (needs at least heading_deg)");
   f.check_keys(n, "path", {"heading_deg", "pitch_deg", "approach_speed_mps", "lateral_velocity_mps",
-                           "start_offset_m", "start_distance_m", "sway_amplitude_m", "sway_period_s"});
+                           "drift_start_s", "start_offset_m", "start_distance_m", "sway_amplitude_m", "sway_period_s"});
   p->heading_rad = f.number(n["heading_deg"], "path.heading_deg") * kDegree;
   p->pitch_rad = f.number_or(n["pitch_deg"], "path.pitch_deg", 0.0) * kDegree;
   p->approach_speed_mps = f.number_or(n["approach_speed_mps"], "path.approach_speed_mps", p->approach_speed_mps);
   p->lateral_velocity_mps =
       f.number_or(n["lateral_velocity_mps"], "path.lateral_velocity_mps", p->lateral_velocity_mps);
+  p->drift_start_s = f.number_or(n["drift_start_s"], "path.drift_start_s", p->drift_start_s);
   if (n["start_offset_m"]) {
     const auto uv = f.numbers(n["start_offset_m"], "path.start_offset_m", 2);
     p->start_offset_m = {uv[0], uv[1]};
@@ -143,8 +147,9 @@ PathFrame MakePathFrame(double heading_rad, double pitch_rad) {
 VehicleTruth PathTruth(const VehiclePath& p, const Eigen::Vector3d& ref, double t) {
   const PathFrame f = MakePathFrame(p.heading_rad, p.pitch_rad);
   const double omega = 2.0 * std::numbers::pi / p.sway_period_s;
-  const double u = p.start_offset_m.x() + p.lateral_velocity_mps * t + p.sway_amplitude_m * std::sin(omega * t);
-  const double du = p.lateral_velocity_mps + p.sway_amplitude_m * omega * std::cos(omega * t);
+  const double drift_s = std::max(0.0, t - p.drift_start_s);
+  const double u = p.start_offset_m.x() + p.lateral_velocity_mps * drift_s + p.sway_amplitude_m * std::sin(omega * t);
+  const double du = (t >= p.drift_start_s ? p.lateral_velocity_mps : 0.0) + p.sway_amplitude_m * omega * std::cos(omega * t);
   const double ddu = -p.sway_amplitude_m * omega * omega * std::sin(omega * t);
   const double s = -p.start_distance_m + p.approach_speed_mps * t;
   VehicleTruth truth;

@@ -55,6 +55,7 @@ TEST(Scenario, BadKeysAndValuesAreRejectedByName) {
   rejects("path: {heading_deg: 180, approach_speed_mps: abc}\n", "path.approach_speed_mps = abc: not a number");
   rejects("path: {heading_deg: 180, start_distance_m: 9}\n", "outside the gantry's axis limits");
   rejects("duration_s: 10\n", "path: missing");
+  rejects("path: {heading_deg: 180, drift_start_s: -1}\n", "path.drift_start_s = -1: must be in [0, 3600]");
   rejects(path + "gantry: {lower_m: [0, 0]}\n", "gantry.lower_m: must be a list of 3 numbers");
   std::filesystem::remove_all(dir);
 }
@@ -77,6 +78,23 @@ TEST(Scenario, PathTruthIsConsistent) {
   EXPECT_NEAR((start.position_m - ref).dot(f.h), 0.2, 1e-12);
   EXPECT_NEAR((start.position_m - ref).dot(f.w), -0.1, 1e-12);
   EXPECT_TRUE((start.orientation * Eigen::Vector3d::UnitX()).isApprox(f.d, 1e-12));
+}
+
+// A drift that starts late: the offset holds until drift_start_s, then grows at the lateral speed.
+TEST(Scenario, DriftStartsAtItsStartTime) {
+  VehiclePath p;
+  p.heading_rad = std::numbers::pi;
+  p.lateral_velocity_mps = 0.3;
+  p.drift_start_s = 4.0;
+  p.start_offset_m = {0.1, 0.0};
+  const Eigen::Vector3d ref(0.15, 0.0, 0.0);
+  const PathFrame f = MakePathFrame(p.heading_rad, p.pitch_rad);
+  const auto u = [&](double t) { return (PathTruth(p, ref, t).position_m - ref).dot(f.h); };
+  EXPECT_NEAR(u(0.0), 0.1, 1e-12);
+  EXPECT_NEAR(u(3.9), 0.1, 1e-12);
+  EXPECT_NEAR(f.h.dot(PathTruth(p, ref, 3.9).velocity_mps), 0.0, 1e-12);
+  EXPECT_NEAR(u(6.0), 0.1 + 0.3 * 2.0, 1e-12);
+  EXPECT_NEAR(f.h.dot(PathTruth(p, ref, 6.0).velocity_mps), 0.3, 1e-12);
 }
 
 // The gantry follows the path closely and never leaves its axis limits, even when the path does.

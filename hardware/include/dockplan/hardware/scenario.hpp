@@ -18,12 +18,15 @@ namespace dockplan::hardware {
 
 /// The path of the mock-up's grasp point in the DS frame (docs/design.md "Words", "Frames"):
 ///   p(t) = ref + u(t)·h + v0·w + s(t)·d,  s(t) = −start_distance + approach_speed·t,
-///   u(t) = u0 + lateral_velocity·t + sway_amplitude·sin(2πt / sway_period).
+///   u(t) = u0 + lateral_velocity·max(0, t − drift_start) + sway_amplitude·sin(2πt / sway_period).
 struct VehiclePath {
   double heading_rad = 0.0;          ///< travel direction ψ, rad (heading_deg in the file)
   double pitch_rad = 0.0;            ///< travel direction θ, rad (pitch_deg), |θ| < 90°
   double approach_speed_mps = 0.1;   ///< along d, m/s (> 0) [0.1]
   double lateral_velocity_mps = 0.0; ///< drift along h, m/s [0]
+  /// The drift starts here, s (>= 0) [0]: a fast drift that began at t = 0 would start the
+  /// mock-up beyond the gantry's axes.
+  double drift_start_s = 0.0;
   Eigen::Vector2d start_offset_m = Eigen::Vector2d::Zero();  ///< (u0, v0) at t = 0, m [0, 0]
   double start_distance_m = 2.0;     ///< distance before the reference point at t = 0, m (> 0) [2]
   double sway_amplitude_m = 0.0;     ///< sinusoidal sway along h, m (>= 0) [0]
@@ -87,7 +90,7 @@ struct Scenario {
 ///   arm_start_deg: [0, 60, -110, 0]
 ///   seed: 1
 ///   path: {heading_deg: 180, pitch_deg: 0, approach_speed_mps: 0.1, lateral_velocity_mps: 0.05,
-///          start_offset_m: [-0.2, 0], start_distance_m: 3, sway_amplitude_m: 0, sway_period_s: 10}
+///          drift_start_s: 0, start_offset_m: [-0.2, 0], start_distance_m: 3, sway_amplitude_m: 0, sway_period_s: 10}
 ///   gantry: {lower_m: [-4, -2, -1], upper_m: [4, 2, 1], max_velocity_mps: 0.6,
 ///            max_acceleration_mps2: 1}
 ///   sensor: {mode: usbl, rate_hz: 1, range_noise_m: 0.05, bearing_noise_deg: 0.2, latency_s: 0.1,
