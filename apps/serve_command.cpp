@@ -52,7 +52,7 @@ struct ServeArgs {
   bool no_controller = false;
   double rate_hz = 100.0;
   double status_rate_hz = 10.0;
-  double state_timeout_s = 0.5;
+  double state_timeout_s = 0.0;  // 0: derived from the sources (ControllerOptions)
   double joint_state_timeout_s = 0.25;
   int realtime_priority = 0;
   DdsFlags dds;
@@ -185,10 +185,13 @@ int serve(const ServeArgs& args) {
                                                     analysis.model_sha256, &server->status_writer(),
                                                     [](const std::string& line) { progress(line); });
     std::fprintf(stderr,
-                 "dockplan serve: docking controller at %g Hz (status %g Hz, state timeout %g s, "
+                 "dockplan serve: docking controller at %g Hz (status %g Hz, state timeout %s, "
                  "joint-state timeout %g s); `dockplan command start --heading DEG --pitch DEG` "
                  "starts a docking\n",
-                 args.rate_hz, args.status_rate_hz, args.state_timeout_s, args.joint_state_timeout_s);
+                 args.rate_hz, args.status_rate_hz,
+                 args.state_timeout_s > 0.0 ? (std::to_string(args.state_timeout_s) + " s").c_str()
+                                            : "from the sources' rates",
+                 args.joint_state_timeout_s);
   }
   std::fprintf(stderr,
                "dockplan serve: serving %zu directions of study '%s' (model %s) on %s%s; on-demand "
@@ -242,7 +245,8 @@ Command add_serve_command(CLI::App& app) {
                   "docking status publications per second besides phase changes, Hz (0: changes only)")
       ->capture_default_str();
   sub->add_option("--state-timeout", args->state_timeout_s,
-                  "an AuvState older than this is stale (FALLBACK while docking), s")
+                  "an AuvState older than this is stale (FALLBACK while docking), s; 0: 2.5 arrival "
+                  "periods of the promptest navigation source plus its latency, within [0.5, 5] s")
       ->capture_default_str();
   sub->add_option("--joint-state-timeout", args->joint_state_timeout_s,
                   "joint states older than this are stale (FALLBACK while docking), s")

@@ -22,3 +22,9 @@ dockplan_test(docking_property_test
   SOURCES docking_property_test.cpp
   DEPENDS dockplan::planner rapidcheck
   LABELS property)
+
+# The HITL arm with its collision model on a corner of Q (analyses the lab study, ~seconds).
+dockplan_test(docking_branch_test
+  SOURCES docking_branch_test.cpp
+  DEPENDS dockplan::planner
+  LABELS integration)

@@ -375,8 +375,7 @@ TEST(DockingLoop, DocksWithNoisyNavigationLateFixesAndOutliers) {
 // error ~0.03 m/s times 2-4 s to capture: 0.1-0.25 m; measured with the defaults this falls back
 // on the tracking error, and a current setting in during SERVOING is not caught at all).
 TEST(DockingLoop, DocksOnOneHertzUsblFixesAlone) {
-  ControllerOptions options;
-  options.state_timeout_s = 1.5;
+  ControllerOptions options;  // the state timeout at its default: derived from the fixes' rate
   options.estimator.acceleration_psd = 0.001;
   options.tracking_error_bound_m = 0.3;
   options.capture_range_m = 0.1;
@@ -453,7 +452,6 @@ TEST(DockingLoop, OneHertzUsblWithOnlyTheStateTimeoutRaisedDocksSometimes) {
 // the arm's tracking error against it is larger on average.
 TEST(DockingLoop, BlendingTheInnovationSmoothsTheTrackingOfOneHertzFixes) {
   ControllerOptions options;
-  options.state_timeout_s = 1.5;
   options.tracking_error_bound_m = 1.0;  // measure, do not fall back
   options.capture_tolerance_m = 1e-6;    // and do not dock: servo the whole approach
   Scenario s = usbl_drift();
@@ -465,6 +463,9 @@ TEST(DockingLoop, BlendingTheInnovationSmoothsTheTrackingOfOneHertzFixes) {
   const LoopRecord without = run_loop(raw, s);
   std::cout << "mean tracking error: blended " << with_blend.mean_tracking_error_m << " m, raw "
             << without.mean_tracking_error_m << " m\n";
+  // The default state timeout follows the 1 Hz fixes: both servo the whole approach.
+  EXPECT_EQ(with_blend.fallback_s, kInf) << with_blend.fallback_reason;
+  EXPECT_EQ(without.fallback_s, kInf) << without.fallback_reason;
   EXPECT_LT(with_blend.mean_tracking_error_m, without.mean_tracking_error_m);
 }
 
@@ -560,9 +561,11 @@ TEST(DockingLoop, ThePredictionFilterSmoothsTheTrackingOfNoisyNavigation) {
   EXPECT_LT(filtered.mean_tracking_error_m, 0.8 * raw.mean_tracking_error_m);
 }
 
-// The staleness reason says when a source's own rate cannot meet the timeout.
+// The staleness reason says when a source's own rate cannot meet a fixed timeout.
 TEST(DockingLoop, StaleReasonNamesASourceTooSlowForTheTimeout) {
-  DockingController controller(servo_chain(), servo_analysis(), nullptr, {});  // 0.5 s
+  ControllerOptions options;
+  options.state_timeout_s = 0.5;
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
   Scenario s = usbl_drift();
   const LoopRecord r = run_loop(controller, s);
   ASSERT_EQ(r.final_phase, Phase::kFallback);
@@ -630,6 +633,7 @@ TEST(DockingLoop, FallsBackWhenTheTrackingErrorExceedsItsBound) {
   EXPECT_GE(r.fallback_s, r.servo_start_s + options.tracking_error_grace_s);
 }
 
+// 10 Hz states: the derived timeout is its floor, 0.5 s (2.5 periods + no latency is less).
 TEST(DockingLoop, AVehicleWhoseStateStopsFallsBackWithinTheTimeoutPlusOneTick) {
   ControllerOptions options;
   DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
@@ -638,8 +642,33 @@ TEST(DockingLoop, AVehicleWhoseStateStopsFallsBackWithinTheTimeoutPlusOneTick) {
   const LoopRecord r = run_loop(controller, s);
   ASSERT_EQ(r.final_phase, Phase::kFallback);
   EXPECT_NE(r.fallback_reason.find("vehicle state stale"), std::string::npos) << r.fallback_reason;
-  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s + s.dt_s + 1e-9);
-  EXPECT_GT(r.fallback_s, r.last_state_stamp_s + options.state_timeout_s - 1e-9);
+  const double timeout = controller.status().state_timeout_s;
+  EXPECT_DOUBLE_EQ(timeout, options.state_timeout_min_s);
+  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + timeout + s.dt_s + 1e-9);
+  EXPECT_GT(r.fallback_s, r.last_state_stamp_s + timeout - 1e-9);
+}
+
+// 1 Hz USBL fixes 0.3 s late, the controller at its defaults: the state timeout follows the
+// source (2.5 periods + latency = 2.8 s), so the vehicle is servoed on between fixes, and when the
+// fixes stop it falls back within that timeout plus one tick.
+TEST(DockingLoop, AOneHertzSourceServoesOnTheDefaultTimeoutAndFallsBackWhenItStops) {
+  ControllerOptions options;
+  options.tracking_error_bound_m = 1.0;  // judge the state timeout alone
+  options.capture_tolerance_m = 1e-6;    // and do not dock: servo until the fixes stop
+  DockingController controller(servo_chain(), servo_analysis(), nullptr, options);
+  Scenario s = usbl_drift();
+  s.silent_after_servo_s = 3.0;
+  const LoopRecord r = run_loop(controller, s);
+  ASSERT_EQ(r.final_phase, Phase::kFallback);
+  EXPECT_NE(r.fallback_reason.find("vehicle state stale"), std::string::npos) << r.fallback_reason;
+  EXPECT_NE(r.fallback_reason.find("source 'usbl', every 1.00 s, + 0.30 s latency"), std::string::npos)
+      << r.fallback_reason;
+  const double timeout = controller.status().state_timeout_s;
+  EXPECT_NEAR(timeout, 2.5 * 1.0 + 0.3, 1e-9);
+  // Servoing lasted until the fixes stopped and the timeout ran out: no fallback in between.
+  EXPECT_GE(r.fallback_s, r.servo_start_s + s.silent_after_servo_s);
+  EXPECT_LE(r.fallback_s, r.last_state_stamp_s + timeout + s.dt_s + 1e-9);
+  EXPECT_GT(r.fallback_s, r.last_state_stamp_s + timeout - 1e-9);
 }
 
 TEST(DockingLoop, AbortHoldsThenRetreatsToTheNominalPoseWithinLimits) {
@@ -870,7 +899,11 @@ TEST(DockingController, RejectsBadOptionsByName) {
   EXPECT_EQ(message(o), "ControllerOptions::lateral_speed_margin = 1.5: must be in [0, 1)");
   o = {};
   o.state_timeout_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(message(o), "ControllerOptions::state_timeout_s = nan: must be finite and > 0");
+  EXPECT_EQ(message(o), "ControllerOptions::state_timeout_s = nan: must be finite and >= 0");
+  o = {};
+  o.state_timeout_max_s = 0.2;
+  EXPECT_EQ(message(o),
+            "ControllerOptions::state_timeout_max_s = 0.2: must be finite and >= state_timeout_min_s");
   o = {};
   o.prediction_filter_s = -0.5;
   EXPECT_EQ(message(o), "ControllerOptions::prediction_filter_s = -0.5: must be finite and >= 0");

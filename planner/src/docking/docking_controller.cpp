@@ -39,7 +39,12 @@ void validate(const ControllerOptions& o) {
     require(std::isfinite(v) && v >= 0.0, f, v, "must be finite and >= 0");
   };
   positive(o.rate_hz, "rate_hz");
-  positive(o.state_timeout_s, "state_timeout_s");
+  non_negative(o.state_timeout_s, "state_timeout_s");
+  require(std::isfinite(o.state_timeout_periods) && o.state_timeout_periods >= 1.0,
+          "state_timeout_periods", o.state_timeout_periods, "must be finite and >= 1");
+  positive(o.state_timeout_min_s, "state_timeout_min_s");
+  require(std::isfinite(o.state_timeout_max_s) && o.state_timeout_max_s >= o.state_timeout_min_s,
+          "state_timeout_max_s", o.state_timeout_max_s, "must be finite and >= state_timeout_min_s");
   positive(o.joint_state_timeout_s, "joint_state_timeout_s");
   positive(o.max_speed_mps, "max_speed_mps");
   positive(o.capture_range_m, "capture_range_m");
@@ -177,7 +182,7 @@ DockingController::DockingController(const solver::KinematicChain& chain, const 
     drained_[k].sample.source.reserve(64);
   }
   cmd_q_ = cmd_qd_ = cmd_qdd_ = solver::JointVector::Zero(n);
-  target_q_ = target_qd_ = solver::JointVector::Zero(n);
+  target_q_ = target_qd_ = analysed_seed_ = solver::JointVector::Zero(n);
   velocity_limits_ = chain.velocity_limits();
   shared_commanded_q_ = solver::JointVector::Zero(n);
   reason_ = "not started";
@@ -527,6 +532,7 @@ void DockingController::enter_phase(Phase phase, double now_s) {
       ik_failures_ = 0;
       capture_held_s_ = 0.0;
       grace_t0_ = now_s;
+      reach_until_s_ = -INFINITY;
       seen_restarts_ = estimator_.restarts();
       smoothed_valid_ = false;  // the blend starts from the filter's estimate
       filtered_valid_ = false;  // the prediction filter starts at the first prediction
@@ -604,8 +610,10 @@ void DockingController::set_detail(fmt::format_string<Args...> pattern, Args&&..
 std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   const RunSetup& run = *run_;
   const double state_age = now_s - estimator_.stamp();
-  if (!estimator_.initialised() || state_age > options_.state_timeout_s) {
-    stale_detail(estimator_.initialised() ? state_age : INFINITY);
+  int timeout_source = -1;
+  state_timeout_now_s_ = state_timeout(now_s, &timeout_source);
+  if (!estimator_.initialised() || state_age > state_timeout_now_s_) {
+    stale_detail(estimator_.initialised() ? state_age : INFINITY, timeout_source);
     return PhaseEvent::kVehicleStateStale;
   }
   blend_estimate(now_s);
@@ -649,9 +657,42 @@ std::optional<PhaseEvent> DockingController::judge_vehicle(double now_s) {
   return std::nullopt;
 }
 
-// The staleness reason; when even the promptest source cannot meet the timeout (its period plus
-// its latency exceed it), say so and what to raise: a 1 Hz USBL alone never meets 0.5 s.
-void DockingController::stale_detail(double state_age_s) {
+// The timeout in force (ControllerOptions::state_timeout_s): fixed, or derived from the promptest
+// live source; *source is its slot in tick_rates_ (-1: fixed, or no measured period yet).
+double DockingController::state_timeout(double now_s, int* source) const {
+  *source = -1;
+  if (options_.state_timeout_s > 0.0) return options_.state_timeout_s;
+  double best = INFINITY;
+  for (int k = 0; k < tick_rate_count_; ++k) {
+    const SourceRate& r = tick_rates_[k];
+    if (r.count < 2 || now_s - r.last_stamp_s > options_.state_timeout_max_s) continue;
+    const double allowance = options_.state_timeout_periods * r.period_s + r.latency_s;
+    if (allowance < best) {
+      best = allowance;
+      *source = k;
+    }
+  }
+  if (*source < 0) return options_.state_timeout_min_s;
+  return std::clamp(best, options_.state_timeout_min_s, options_.state_timeout_max_s);
+}
+
+// The staleness reason, with where the timeout came from. A fixed timeout that even the promptest
+// source cannot meet (its period plus its latency exceed it) says so and what to raise.
+void DockingController::stale_detail(double state_age_s, int timeout_source) {
+  if (options_.state_timeout_s <= 0.0) {
+    if (timeout_source >= 0) {
+      const SourceRate& r = tick_rates_[timeout_source];
+      set_detail("newest vehicle state {:.3f} s old (state timeout {:.3f} s: {:g} periods of source "
+                 "'{}', every {:.2f} s, + {:.2f} s latency)",
+                 state_age_s, state_timeout_now_s_, options_.state_timeout_periods, r.name.data(),
+                 r.period_s, r.latency_s);
+    } else {
+      set_detail("newest vehicle state {:.3f} s old (state timeout {:.3f} s: no live source with a "
+                 "measured period)",
+                 state_age_s, state_timeout_now_s_);
+    }
+    return;
+  }
   int best = -1;
   for (int k = 0; k < tick_rate_count_; ++k) {
     const SourceRate& r = tick_rates_[k];
@@ -735,43 +776,88 @@ void DockingController::filter_prediction(double dt) {
   p.predicted_v_m = filtered_v_;
 }
 
-// Warm IK on the predicted path: from the current target (continues its branch), else from the
-// commanded joints (the branch nearest the arm). Keeps the last target through a few failures.
-std::optional<PhaseEvent> DockingController::update_target(const solver::ApproachPath& path,
-                                                           double dt) {
+// The analysed pose of the nearest grid path nearest the current target (in seconds of joint
+// travel), or -1: the analysis's own start for the branch the arm is on.
+int DockingController::nearest_analysed_pose(const solver::ApproachPath& path) const {
+  const DirectionAnalysis& direction =
+      analysis_.directions[static_cast<std::size_t>(run_->direction_index)];
+  const GridPathAssessment a = assess_grid_path(direction, path.u(), path.v());
+  if (a.path_index < 0) return -1;
+  const auto k = static_cast<std::size_t>(a.path_index);
+  int best = -1;
+  double best_s = INFINITY;
+  for (int i = direction.first_pose[k]; i < direction.first_pose[k + 1]; ++i) {
+    const auto& q = direction.poses[static_cast<std::size_t>(i)].q;
+    double t = 0.0;
+    for (int j = 0; j < chain_.dof(); ++j) t = std::max(t, std::abs(q[j] - target_q_[j]) / velocity_limits_[j]);
+    if (t < best_s) {
+      best_s = t;
+      best = i;
+    }
+  }
+  return best;
+}
+
+// Warm IK on the predicted path, continuing the branch the target is on: from the current target
+// (the previous tick's solution), else from the commanded joints, else from the analysed pose of
+// the nearest grid path nearest the target (far from where the arm is, near a corner of Q, a few
+// warm iterations may not converge where the analysis found a pose). Keeps the last target
+// through a few failures. A new target farther than a joint can move in one tick (a branch
+// change, or a jump along the redundant docking-pose curve) is taken only while SERVOING and when
+// the arm can reach it at its limits before the vehicle arrives; the tracking-error bound then
+// waits until it can have (reach_until_s_): the arm cannot be on it at once.
+std::optional<PhaseEvent> DockingController::update_target(Phase phase, const solver::ApproachPath& path,
+                                                           double now_s, double dt) {
   target_jumped_ = false;
   std::optional<solver::DockingPose> pose = poses_.solve_fast(path, target_q_);
   if (!pose) pose = poses_.solve_fast(path, cmd_q_);
   if (!pose) {
-    // Far from where the arm is (a corner of Q), a few warm iterations may not converge where the
-    // analysis found a pose: start once more from the analysed pose of the nearest grid path.
-    const DirectionAnalysis& direction =
-        analysis_.directions[static_cast<std::size_t>(run_->direction_index)];
-    const GridPathAssessment a = assess_grid_path(direction, path.u(), path.v());
-    const int best = a.path_index >= 0 ? direction.best_pose[static_cast<std::size_t>(a.path_index)] : -1;
-    if (best >= 0) pose = poses_.solve_fast(path, direction.poses[static_cast<std::size_t>(best)].q);
+    const int analysed = nearest_analysed_pose(path);
+    if (analysed >= 0) {
+      const DirectionAnalysis& direction =
+          analysis_.directions[static_cast<std::size_t>(run_->direction_index)];
+      analysed_seed_ = direction.poses[static_cast<std::size_t>(analysed)].q;
+      pose = poses_.solve_fast(path, analysed_seed_);
+    }
   }
-  if (!pose) {
-    target_qd_.setZero();
-    if (++ik_failures_ < options_.ik_failure_ticks) return std::nullopt;
+  const char* refused = nullptr;
+  if (pose) {
+    const solver::JointVector rate = (pose->q - target_q_) / dt;
+    // Faster than a joint can move is a branch change or a jump, not the drift: no feed-forward.
+    const bool drift = (rate.cwiseAbs().array() <= velocity_limits_.array()).all();
+    if (!drift) {
+      const double reach = time_to(pose->q);
+      if (phase != Phase::kServoing) {
+        refused = "a jump of the docking pose while grasping";
+      } else if (reach > prediction_.time_to_capture_s) {
+        refused = "a jump of the docking pose the arm cannot make before the vehicle arrives";
+      } else {
+        target_jumped_ = true;
+        reach_until_s_ = std::max(reach_until_s_, now_s + reach + kReachMargin_s);
+      }
+    }
+    if (refused == nullptr) {
+      const double a = options_.target_velocity_smoothing;
+      if (drift) {
+        target_qd_ = (1.0 - a) * target_qd_ + a * rate;
+      } else {
+        target_qd_.setZero();
+      }
+      target_q_ = pose->q;
+      target_s_ = pose->s_m;
+      ik_failures_ = 0;
+      return std::nullopt;
+    }
+  }
+  target_qd_.setZero();
+  if (++ik_failures_ < options_.ik_failure_ticks) return std::nullopt;
+  if (refused != nullptr) {
+    set_detail("path (u, v) = ({:.3f}, {:.3f}) m, {} ticks: {}", path.u(), path.v(), ik_failures_, refused);
+  } else {
     set_detail("path (u, v) = ({:.3f}, {:.3f}) m, {} ticks without a pose", path.u(), path.v(),
                ik_failures_);
-    return PhaseEvent::kNoDockingPose;
   }
-  ik_failures_ = 0;
-  const solver::JointVector rate = (pose->q - target_q_) / dt;
-  // Faster than a joint can move is a branch change or a jump, not the drift: no feed-forward.
-  const bool drift = (rate.cwiseAbs().array() <= velocity_limits_.array()).all();
-  const double a = options_.target_velocity_smoothing;
-  if (drift) {
-    target_qd_ = (1.0 - a) * target_qd_ + a * rate;
-  } else {
-    target_qd_.setZero();
-    target_jumped_ = true;
-  }
-  target_q_ = pose->q;
-  target_s_ = pose->s_m;
-  return std::nullopt;
+  return PhaseEvent::kNoDockingPose;
 }
 
 // Tracking error, the capture trigger and the grasp timer.
@@ -783,7 +869,8 @@ std::optional<PhaseEvent> DockingController::judge_tracking(Phase phase,
   const Eigen::Vector3d tcp = chain_.tip_pose(q_arm.data()).p_RT;
   tracking_error_m_ = (tcp - path.point(target_s_)).norm();
   const bool bound_applies =
-      phase == Phase::kDocking || now_s - grace_t0_ >= options_.tracking_error_grace_s;
+      phase == Phase::kDocking ||
+      (now_s - grace_t0_ >= options_.tracking_error_grace_s && now_s >= reach_until_s_);
   if (replan_active_) {
     // A plan arrives at the grasp point only when the vehicle does: until it ends the arm is
     // judged against the plan (a stalled arm leaves it), not against the grasp point.
@@ -823,7 +910,7 @@ std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double n
   // A restart of the filter is a real jump of the vehicle (consecutive fixes beyond the gate).
   const bool restarted = estimator_.restarts() != seen_restarts_;
   seen_restarts_ = estimator_.restarts();
-  if (const auto event = update_target(path, dt)) {
+  if (const auto event = update_target(phase, path, now_s, dt)) {
     hold(dt);
     return event;
   }
@@ -843,10 +930,13 @@ std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double n
 }
 
 // The slowest joint's least time from the commanded state to rest on the IK target, s.
-double DockingController::time_to_reach() const {
+double DockingController::time_to_reach() const { return time_to(target_q_); }
+
+// ... and to rest on q, s.
+double DockingController::time_to(const solver::JointVector& q) const {
   double t = 0.0;
   for (int i = 0; i < chain_.dof(); ++i) {
-    t = std::max(t, solver::minimum_joint_time(cmd_q_[i], cmd_qd_[i], target_q_[i],
+    t = std::max(t, solver::minimum_joint_time(cmd_q_[i], cmd_qd_[i], q[i],
                                                limits_.velocity()[i], limits_.acceleration()[i]));
   }
   return t;
@@ -1058,6 +1148,7 @@ void DockingController::publish_status() {
   s.lateral_speed_mps = prediction_.lateral_speed_mps;
   s.metric_mps = prediction_.current.metric_mps;
   s.time_to_capture_s = prediction_.time_to_capture_s;
+  s.state_timeout_s = state_timeout_now_s_;
   s.distance_to_grasp_m = prediction_.distance_to_grasp_m;
   s.gated_samples = estimator_.gated();
   s.replans_requested = replans_requested_;

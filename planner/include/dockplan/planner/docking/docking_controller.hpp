@@ -40,8 +40,19 @@ struct ControllerOptions {
   /// Control rate, Hz [100]: the nominal tick period 1/rate_hz of the online step.
   double rate_hz = 100.0;
   /// A vehicle state older than this (now − stamp of the newest accepted sample) is stale, s
-  /// [0.5]. A 1 Hz acoustic source alone needs more than its period plus its latency.
-  double state_timeout_s = 0.5;
+  /// [0: derived from the navigation sources' measured rates, see state_timeout_periods]; > 0: this
+  /// fixed timeout (`dockplan serve --state-timeout`).
+  double state_timeout_s = 0.0;
+  /// The derived timeout: this many arrival periods of the promptest live source plus its latency,
+  /// both measured from the samples' stamps [2.5: one lost fix is tolerated, two in a row are
+  /// stale]. A 1 Hz USBL 0.3 s late gets 2.8 s; a source silent for longer than
+  /// state_timeout_max_s no longer counts as live.
+  double state_timeout_periods = 2.5;
+  /// ... at least this, s [0.5], and this until some source's period is measured (its second
+  /// sample): a 10 Hz DVL-INS 0.05 s late (0.3 s) gets this floor.
+  double state_timeout_min_s = 0.5;
+  /// ... at most this, s [5]: a source slower than 0.5 Hz cannot keep an old state alive.
+  double state_timeout_max_s = 5.0;
   /// Joint states older than this (now − stamp) are stale, s [0.25].
   double joint_state_timeout_s = 0.25;
   /// Largest plausible vehicle speed; faster samples are rejected, m/s [3].
@@ -170,6 +181,9 @@ struct StatusSnapshot {
   double lateral_speed_mps = 0.0;     ///< estimated lateral speed in the projection plane, m/s
   double metric_mps = 0.0;            ///< m(P) at the current path, m/s
   double time_to_capture_s = 0.0;     ///< predicted, s
+  /// The vehicle-state timeout in force, s: ControllerOptions::state_timeout_s, or derived from
+  /// the sources' rates (0 before the first SERVOING tick).
+  double state_timeout_s = 0.0;
   double distance_to_grasp_m = 0.0;   ///< along-path distance still to go, m
   /// The analysed approach direction the current (or last) run docks on, rad (0 before a START).
   double heading_rad = 0.0;
@@ -276,7 +290,8 @@ class DockingController {
   static constexpr int kMaxRateSources = 8;
   void blend_estimate(double now_s);
   void filter_prediction(double dt);
-  void stale_detail(double state_age_s);
+  void stale_detail(double state_age_s, int timeout_source);
+  double state_timeout(double now_s, int* source) const;
 
   CommandOutcome command(PhaseEvent event, double now_s);
   CommandOutcome refuse(std::string message);
@@ -289,7 +304,10 @@ class DockingController {
   std::optional<PhaseEvent> tick_preparation(double now_s, double dt);
   std::optional<PhaseEvent> tick_servoing(Phase phase, double now_s, double dt);
   std::optional<PhaseEvent> judge_vehicle(double now_s);
-  std::optional<PhaseEvent> update_target(const solver::ApproachPath& path, double dt);
+  std::optional<PhaseEvent> update_target(Phase phase, const solver::ApproachPath& path, double now_s,
+                                          double dt);
+  int nearest_analysed_pose(const solver::ApproachPath& path) const;
+  double time_to(const solver::JointVector& q) const;
   std::optional<PhaseEvent> judge_tracking(Phase phase, const solver::ApproachPath& path,
                                            double now_s, double dt);
   void tick_fallback(double dt, bool joints_stale);
@@ -427,12 +445,18 @@ class DockingController {
   double replan_requested_at_ = -1e300;
   std::uint64_t seen_restarts_ = 0;
   double grace_t0_ = 0.0;  // the tracking-error grace runs from here (SERVOING, or a jump)
+  // After a jump of the IK target the arm is judged only once it can have reached the new target
+  // at its limits (plus kReachMargin_s for the online step's approach to rest).
+  static constexpr double kReachMargin_s = 0.5;
+  double reach_until_s_ = -1e300;
+  solver::JointVector analysed_seed_;  // the third IK start (no allocation in the tick)
   std::uint64_t replans_requested_ = 0, replans_ = 0, replans_dropped_ = 0;
   std::array<char, 160> replan_drop_{};
   const char* replan_cause_ = "";  // a string literal
   std::uint64_t phase_entries_ = 0;  // a re-plan belongs to the phase entry that requested it
   bool target_jumped_ = false;  // the latest IK target moved faster than a joint can
   VehicleEstimate estimate_;    // this tick's estimate, extrapolated to now
+  double state_timeout_now_s_ = 0.0;  // the vehicle-state timeout the latest tick applied
 
   // Status for status(): written by the tick under status_mutex_.
   mutable std::mutex status_mutex_;
