@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <time.h>
+
 #include <nlohmann/json.hpp>
 
 #include "dockplan/hardware/acoustic_sensor.hpp"
@@ -45,6 +47,13 @@ using Clock = std::chrono::steady_clock;
 // loopback (rare) must not stall the run, so each wait is bounded.
 constexpr auto kDeliveryTimeout = std::chrono::milliseconds(200);
 
+// CPU time of the process so far (all threads), s.
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 bool await(const std::function<std::uint64_t()>& count, std::uint64_t target) {
   const auto deadline = Clock::now() + kDeliveryTimeout;
   while (count() < target) {
@@ -72,6 +81,12 @@ class Latest {
   Sample get() const {
     std::lock_guard lock(mutex_);
     return sample_;
+  }
+  /// f(newest sample) under the lock: a part of it without copying the rest.
+  template <class F>
+  auto with(F f) const {
+    std::lock_guard lock(mutex_);
+    return f(sample_);
   }
   const transport::MatchedPeers& matched() const { return reader_.matched(); }
 
@@ -102,9 +117,11 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   const auto wall0 = Clock::now();
   hardware::Scenario scenario = scenario_in;
   if (!std::isnan(options.lateral_velocity_mps)) scenario.path.lateral_velocity_mps = options.lateral_velocity_mps;
+  if (!std::isnan(options.drift_start_s)) scenario.path.drift_start_s = options.drift_start_s;
   if (!std::isnan(options.drift_centre_s)) {
     const double u = std::isnan(options.crossing_u_m) ? 0.0 : options.crossing_u_m;
-    scenario.path.start_offset_m.x() = u - scenario.path.lateral_velocity_mps * options.drift_centre_s;
+    const double drifting_s = std::max(0.0, options.drift_centre_s - scenario.path.drift_start_s);
+    scenario.path.start_offset_m.x() = u - scenario.path.lateral_velocity_mps * drifting_s;
   }
   if (!std::isnan(options.crossing_v_m)) scenario.path.start_offset_m.y() = options.crossing_v_m;
   const std::filesystem::path model = scenario.model.empty() ? default_model_file : scenario.model;
@@ -148,9 +165,8 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   // The planner.
   docking::ControllerOptions controller_options;
   controller_options.rate_hz = options.control_rate_hz;
-  // A fix every 1/rate after latency; two in a row may drop out before the state is stale.
-  controller_options.state_timeout_s =
-      std::max(0.5, 2.5 / scenario.sensor.rate_hz + scenario.sensor.latency_s);
+  // The vehicle-state timeout is the controller's default: derived from the sensor's measured
+  // rate and latency, as in a deployment.
   controller_options.prediction =
       options.position_only_prediction ? docking::PredictionModel::kPositionOnly : docking::PredictionModel::kVelocity;
   controller_options.delay_compensation = options.delay_compensation;
@@ -204,8 +220,12 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
                                                   transport::qos::kState);
   transport::Writer<msg::AuvStatePubSubType> sensor_writer(sensor_participant, transport::topics::kAuvState,
                                                            transport::qos::kStream);
+  // The logger requests no deadline (compatible with the planner's offered one): a wall-clock
+  // deadline means nothing to a log in simulated time, and each sample would restart its timer.
+  transport::TopicQos logger_qos = transport::qos::kStream;
+  logger_qos.deadline_s = 0.0;
   Latest<msg::JointSetpointPubSubType> logged_setpoints(logger_participant, transport::topics::kJointSetpoint,
-                                                        transport::qos::kStream);
+                                                        logger_qos);
   transport::CommandClient client(operator_participant);
 
   wait_matched(scenario_writer.matched(), 1, "gantry setpoint → gantry bridge");
@@ -232,13 +252,18 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   msg::GantrySetpoint gantry_sp;
   gantry_sp.axes({"x", "y", "z"});
   msg::AuvState auv;
+  out.control_rate_hz = options.control_rate_hz;
+  out.bridge_rate_hz = options.bridge_rate_hz;
+  out.log.reserve(static_cast<std::size_t>(scenario.duration_s / dt) + 2);
+  std::vector<double> p(3), v(3);
+  Eigen::VectorXd q(chain.dof());
   const auto wall_start = Clock::now();
+  const double cpu_start = process_cpu_s();
   for (std::uint64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (options.realtime) std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t));
     // 1. The scenario commands the gantry along the path (clamped to its axes).
     const hardware::VehicleTruth path = hardware::PathTruth(scenario.path, ref, t);
-    std::vector<double> p(3), v(3);
     for (int i = 0; i < 3; ++i) {
       const auto a = static_cast<std::size_t>(i);
       p[a] = std::clamp(path.position_m[i], scenario.gantry.lower_m[a], scenario.gantry.upper_m[a]);
@@ -307,7 +332,6 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
       row.fix[i] = latest_fix[i];
     }
     row.tracking_error_m = status.tracking_error_m;
-    Eigen::VectorXd q(chain.dof());
     for (int i = 0; i < chain.dof(); ++i) q[i] = arm.true_position()[static_cast<std::size_t>(i)];
     // The true docking point: where the vehicle's grasp point will be when it reaches the TCP's
     // along-path position (the scenario's path, known here and hidden from the planner).
@@ -316,7 +340,7 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
     const Eigen::Vector3d r = tcp - hardware::PathTruth(scenario.path, ref, t + ahead_s).position_m;
     row.path_error_m = (r - r.dot(frame.d) * frame.d).norm();
     for (int i = 0; i < 3; ++i) row.tcp[i] = tcp[i];
-    row.setpoint = logged_setpoints.get().position();
+    row.setpoint = logged_setpoints.with([](const msg::JointSetpoint& sp) { return sp.position(); });
     row.joints = arm.position();
     if (status.phase == docking::Phase::kServoing && servoing_since_s < 0.0) servoing_since_s = t;
     // The errors count once the arm has converged from the nominal pose onto the predicted path:
@@ -349,6 +373,7 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
   gantry_bridge.stop();
   out.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   out.wall_loop_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  out.cpu_loop_s = process_cpu_s() - cpu_start;
   return out;
 }
 
@@ -367,6 +392,14 @@ std::string SummaryJson(const SimSummary& s) {
   j["simulated_s"] = s.simulated_s;
   j["wall_s"] = s.wall_s;
   j["wall_loop_s"] = s.wall_loop_s;
+  j["cpu_loop_s"] = s.cpu_loop_s;
+  // The figures a timing target reads: wall and CPU seconds per simulated second of the loop.
+  const double simulated = std::max(s.simulated_s, 1e-9);
+  j["wall_per_simulated_s"] = s.wall_loop_s / simulated;
+  j["cpu_per_simulated_s"] = s.cpu_loop_s / simulated;
+  j["simulated_per_wall"] = s.wall_loop_s > 0.0 ? s.simulated_s / s.wall_loop_s : 0.0;
+  j["control_rate_hz"] = s.control_rate_hz;
+  j["bridge_rate_hz"] = s.bridge_rate_hz;
   j["sensor"] = {{"fixes", s.fixes}, {"dropouts", s.dropouts}, {"outliers", s.outliers}};
   return j.dump(2);
 }

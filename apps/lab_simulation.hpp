@@ -45,6 +45,9 @@ struct SimOptions {
   /// v0 = v); NaN: (0, scenario's v0).
   double crossing_u_m = std::numeric_limits<double>::quiet_NaN();
   double crossing_v_m = std::numeric_limits<double>::quiet_NaN();
+  /// The drift starts at this time, s (VehiclePath::drift_start_s); with drift_centre_s the start
+  /// offset is then u − lateral·(drift_centre_s − drift_start_s); NaN keeps the scenario's.
+  double drift_start_s = std::numeric_limits<double>::quiet_NaN();
   /// The controller's prediction: false = velocity-based (its default), true = position-only
   /// (the paper's servoing) [false].
   bool position_only_prediction = false;
@@ -94,6 +97,11 @@ struct SimSummary {
   double simulated_s = 0.0;
   double wall_s = 0.0;       ///< the whole run: analysis, discovery, simulation, s
   double wall_loop_s = 0.0;  ///< the simulation loop alone (START's preparation solve included), s
+  /// CPU time of the whole process (every thread: DDS, the re-plan worker) during the loop, s:
+  /// less sensitive to a shared machine's load than wall_loop_s.
+  double cpu_loop_s = 0.0;
+  double control_rate_hz = 0.0;  ///< the controller's tick rate, Hz
+  double bridge_rate_hz = 0.0;   ///< the bridges' cycle rate, Hz
   std::uint64_t fixes = 0, dropouts = 0, outliers = 0;
   std::vector<std::string> joint_names;
   std::vector<SimLogRow> log;

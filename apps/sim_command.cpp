@@ -73,9 +73,11 @@ int sim(const SimArgs& args) {
     std::printf("  limit violations %llu; sensor fixes %llu (dropouts %llu, outliers %llu)\n",
                 static_cast<unsigned long long>(summary.limit_violations), static_cast<unsigned long long>(summary.fixes),
                 static_cast<unsigned long long>(summary.dropouts), static_cast<unsigned long long>(summary.outliers));
-    std::printf("  %.2f simulated s in %.2f s wall, the loop %.2f s (%.3f s wall per simulated s, realtime %s)\n",
-                summary.simulated_s, summary.wall_s, summary.wall_loop_s,
-                summary.wall_loop_s / std::max(summary.simulated_s, 1e-9), args.realtime.c_str());
+    const double simulated = std::max(summary.simulated_s, 1e-9);
+    std::printf("  %.2f simulated s in %.2f s wall, the loop %.2f s: %.3f s wall and %.3f s CPU per simulated s "
+                "(controller %g Hz, bridges %g Hz, realtime %s)\n",
+                summary.simulated_s, summary.wall_s, summary.wall_loop_s, summary.wall_loop_s / simulated,
+                summary.cpu_loop_s / simulated, summary.control_rate_hz, summary.bridge_rate_hz, args.realtime.c_str());
     std::printf("wrote %s/{log.csv, summary.json, tracking.svg}\n", args.out.c_str());
   }
   return summary.docked ? 0 : 3;

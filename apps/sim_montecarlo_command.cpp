@@ -115,6 +115,28 @@ bool inside_guarantee(const planner::DirectionAnalysis& d, const Guarantee& g, d
   return true;
 }
 
+// When the drift through (u, v) at crossing_s starts, s: at 0 when the mock-up can start where
+// that puts it, else the earliest time (in 0.1 s steps) from which the drift starts within the
+// gantry's axes (the mock-up holds its offset until then; a fast drift begun at t = 0 would start
+// metres away); NaN when not even the crossing itself fits.
+double drift_start_within_gantry(hardware::Scenario s, const Eigen::Vector3d& ref, double u, double v,
+                                 double lateral, double crossing_s) {
+  s.reference_point_m = ref;
+  s.path.lateral_velocity_mps = lateral;
+  s.path.start_offset_m.y() = v;
+  for (int k = 0; k * 0.1 <= crossing_s + 1e-9; ++k) {
+    s.path.drift_start_s = k * 0.1;
+    s.path.start_offset_m.x() = u - lateral * (crossing_s - s.path.drift_start_s);
+    try {
+      hardware::Validate(s);
+      return s.path.drift_start_s;
+    } catch (const hardware::ConfigError&) {
+      // starts beyond an axis: later
+    }
+  }
+  return std::nan("");
+}
+
 // Wilson score interval's lower end at 95 % for k successes in n.
 double wilson_lower(int k, int n) {
   if (n == 0) return 0.0;
@@ -196,6 +218,7 @@ int montecarlo(const MonteCarloArgs& args) {
   g.speed_margin_mps = args.noise_sigmas * (scenario.sensor.mode == hardware::SensorConfig::Mode::kDvlIns
                                                 ? scenario.sensor.velocity_noise_mps
                                                 : fix_sigma * scenario.sensor.rate_hz);
+  const Eigen::Vector3d ref = scenario.reference_point_m.value_or(chain.X_R_fixed(study.reference_link).translation());
   std::printf("runs last %.1f s; servoing window %.2f-%.2f s (the drift crosses P at %.2f s); margins for the navigation's noise (%.1f sigma): "
               "position %.3f m, lateral speed %.3f m/s; controller margin %.0f %% of m(P); d_th %.3f m\n",
               run_scenario.duration_s, g.window_start_s, g.window_end_s, g.crossing_s, args.noise_sigmas, g.position_margin_m, g.speed_margin_mps,
@@ -203,7 +226,7 @@ int montecarlo(const MonteCarloArgs& args) {
 
   std::filesystem::create_directories(args.out);
   std::ofstream csv(std::filesystem::path(args.out) / "montecarlo.csv");
-  csv << "metric,class,u_m,v_m,metric_mps,lateral_velocity_mps,docked,phase,tracking_mae_m,true_error_mae_m,reason\n";
+  csv << "metric,class,u_m,v_m,metric_mps,lateral_velocity_mps,drift_start_s,docked,phase,tracking_mae_m,true_error_mae_m,reason\n";
   std::mt19937_64 rng(args.seed);
   std::printf("%-20s %-40s %10s %8s %16s\n", "metric", "class", "docked", "rate", "95 % lower bound");
   int total_runs = 0;
@@ -221,7 +244,8 @@ int montecarlo(const MonteCarloArgs& args) {
       std::uniform_int_distribution<std::size_t> pick(0, q.size() - 1);
       std::uniform_real_distribution<double> fraction(inside ? 0.0 : 1.2, inside ? 1.0 : 2.0);
       std::bernoulli_distribution sign(0.5);
-      int docked = 0, redrawn = 0, gantry = 0;
+      int docked = 0, redrawn = 0, gantry = 0, too_fast = 0, ran = 0;
+      bool gave_up = false;
       std::map<std::string, int> failures, rejections;
       for (int r = 0; r < runs; ++r) {
         const Candidate& p = q[pick(rng)];
@@ -233,10 +257,23 @@ int montecarlo(const MonteCarloArgs& args) {
           --r;
           continue;
         }
+        // The gantry drives the mock-up: a drift faster than its axes move, or one that cannot
+        // start within them, is not a docking attempt.
+        const double drift_start = drift_start_within_gantry(run_scenario, ref, p.u, p.v, lateral, g.crossing_s);
+        if (std::abs(lateral) > scenario.gantry.max_velocity_mps || std::isnan(drift_start)) {
+          ++(std::isnan(drift_start) ? gantry : too_fast);
+          --r;
+          if (gantry + too_fast > 100 * std::max(runs, 10)) {
+            gave_up = true;  // the geometry does not allow this class: say how far it got
+            break;
+          }
+          continue;
+        }
         SimOptions o;
         o.dds = dds;
         o.analysis = aware;
         o.lateral_velocity_mps = lateral;
+        o.drift_start_s = drift_start;
         o.drift_centre_s = g.crossing_s;
         o.crossing_u_m = p.u;
         o.crossing_v_m = p.v;
@@ -247,34 +284,44 @@ int montecarlo(const MonteCarloArgs& args) {
         SimSummary s;
         try {
           s = RunLabSimulation(run_scenario, model, study_file, o);
-        } catch (const hardware::ConfigError&) {
-          ++gantry;  // the drawn start lies beyond the gantry's axes: not a docking attempt
-          --r;
-          if (gantry > 10 * runs) throw std::runtime_error("too many draws start outside the gantry's axes");
-          continue;
+        } catch (const hardware::ConfigError& e) {
+          throw std::runtime_error(std::string("a draw the gantry was checked for was refused: ") + e.what());
         }
+        ++ran;
         if (s.docked) {
           ++docked;
         } else {
           ++failures[s.phase + ": " + s.reason.substr(0, s.reason.find(':'))];
+          // The failed run's log, summary and plot, to explain it.
+          const std::string name = std::string(is_aware ? "aware" : "paper") + (inside ? "-inside-" : "-outside-") +
+                                   std::to_string(r);
+          WriteSimOutputs(s, std::filesystem::path(args.out) / "failures" / name);
         }
         std::string reason = s.reason;
         for (char& c : reason) c = c == ',' ? ';' : c;
         char line[768];
-        std::snprintf(line, sizeof line, "%s,%s,%.3f,%.3f,%.4f,%.4f,%s,%s,%.6f,%.6f,%s\n", is_aware ? "acceleration-aware" : "paper",
-                      inside ? "inside" : "outside (1.2-2 m(P))", p.u, p.v, p.metric, lateral, s.docked ? "true" : "false",
+        std::snprintf(line, sizeof line, "%s,%s,%.3f,%.3f,%.4f,%.4f,%.1f,%s,%s,%.6f,%.6f,%s\n", is_aware ? "acceleration-aware" : "paper",
+                      inside ? "inside" : "outside (1.2-2 m(P))", p.u, p.v, p.metric, lateral, drift_start, s.docked ? "true" : "false",
                       s.phase.c_str(), s.tracking_mae_m, s.path_error_mae_m, reason.c_str());
         csv << line;
         std::fprintf(stderr, "dockplan sim-montecarlo: %s", line);
       }
-      total_runs += runs;
+      total_runs += ran;
       if (runs == 0) continue;
       std::printf("%-20s %-40s %5d/%-5d %7.1f %% %14.1f %%\n", metric,
-                  inside ? "inside the guarantee (with the margins)" : "outside: 1.2-2 m(P)", docked, runs,
-                  100.0 * docked / runs, 100.0 * wilson_lower(docked, runs));
+                  inside ? "inside the guarantee (with the margins)" : "outside: 1.2-2 m(P)", docked, ran,
+                  ran > 0 ? 100.0 * docked / ran : 0.0, 100.0 * wilson_lower(docked, ran));
+      if (gave_up) {
+        std::printf("%20s   stopped after %d of %d runs: %d draws could not be driven by the gantry\n", "", ran,
+                    runs, gantry + too_fast);
+      }
       for (const auto& [why, n] : failures) std::printf("%20s   not docked: %d x %s\n", "", n, why.c_str());
       for (const auto& [why, n] : rejections) std::printf("%20s   redrawn: %d x %s\n", "", n, why.c_str());
-      if (gantry > 0) std::printf("%20s   redrawn: %d x start beyond the gantry's axes\n", "", gantry);
+      if (too_fast > 0) {
+        std::printf("%20s   redrawn: %d x faster than the gantry's axes move (%.2f m/s)\n", "", too_fast,
+                    scenario.gantry.max_velocity_mps);
+      }
+      if (gantry > 0) std::printf("%20s   redrawn: %d x cannot start within the gantry's axes\n", "", gantry);
     }
   }
   std::printf("%d runs in %.1f s wall; wrote %s/montecarlo.csv\n", total_runs,
