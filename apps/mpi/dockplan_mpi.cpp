@@ -112,10 +112,15 @@ std::string candidate_id(int index) {
 std::string receive_text(int* source, int* tag, std::vector<double>* waits, int* stats) {
   while (true) {
     // Polled, not MPI_Probe: OpenMPI's blocking probe spins, and rank 0's own analysis needs that
-    // core. A message waits at most one poll interval (0.2 ms, well under 1 % of a candidate).
+    // core. Each poll costs rank 0's analysis a wake-up, so the interval grows from 0.05 ms to
+    // kMaxPoll while nothing arrives: requests come in bursts at candidate ends, and a rank's wait
+    // stays at most 2 ms, well under 1 % of a candidate's analysis (0.5 s and more).
+    constexpr auto kMaxPoll = std::chrono::microseconds(2000);
     MPI_Status status;
+    auto poll = std::chrono::microseconds(50);
     for (int ready = 0; MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &ready, &status), !ready;) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(poll);
+      poll = std::min(poll * 2, kMaxPoll);
     }
     const bool is_stats = status.MPI_TAG == kTagStats;
     int count = 0;
