@@ -56,6 +56,8 @@ struct BenchArgs {
   double seconds = 0.0;
   int service_pid = 0;
   double setpoint_rate_hz = 0.0;
+  int monitor_priority = 0;
+  bool shared_client = false;
   DdsFlags dds;
 };
 
@@ -192,6 +194,8 @@ int load(const BenchArgs& args) {
   options.timeout_s = args.timeout_s;
   options.service_pid = static_cast<pid_t>(args.service_pid);
   options.setpoint_rate_hz = args.setpoint_rate_hz;
+  options.monitor_priority = args.monitor_priority;
+  options.shared_client = args.shared_client;
   options.dds = args.dds.options();
   options.where = args.dds.describe();
   options.json = args.json;
@@ -297,6 +301,12 @@ Command add_plan_bench_command(CLI::App& app) {
   sub->add_option("--service-pid", args->service_pid, "load mode: sample this service process's RSS every second");
   sub->add_option("--setpoint-rate", args->setpoint_rate_hz,
                   "load mode: time the controller's rt/dockplan/joint_setpoint stream against this rate, Hz");
+  sub->add_flag("--shared-client", args->shared_client,
+                "load mode: the client threads share one PlanClient (one reply reader) instead of one each");
+  sub->add_option("--monitor-priority", args->monitor_priority,
+                  "load mode: SCHED_FIFO priority 1-99 of the setpoint reader's DDS threads, as a real-time bridge "
+                  "runs them (0: default scheduler; needs root or CAP_SYS_NICE)")
+      ->capture_default_str();
   add_dds_flags(sub, &args->dds);
   return {sub, [args]() { return bench(*args); }};
 }

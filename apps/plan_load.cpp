@@ -2,11 +2,15 @@
 
 #include "plan_load.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -50,6 +54,29 @@ std::string load_average() {
   return one + " " + five + " " + fifteen;
 }
 
+// Runs make() with the calling thread on SCHED_FIFO `priority` (0: as it is), so that the threads
+// make() starts (a participant's receive and event threads) inherit it; the calling thread gets
+// its own policy back afterwards.
+template <class Make>
+auto with_fifo_priority(int priority, Make&& make) {
+  if (priority == 0) return make();
+  int policy = 0;
+  sched_param saved{};
+  pthread_getschedparam(pthread_self(), &policy, &saved);
+  sched_param fifo{};
+  fifo.sched_priority = priority;
+  if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &fifo); error != 0) {
+    throw std::runtime_error("--monitor-priority = " + std::to_string(priority) + ": SCHED_FIFO refused (" +
+                             std::strerror(error) + "); run as root or with CAP_SYS_NICE, or pass 0");
+  }
+  struct Restore {
+    int policy;
+    sched_param param;
+    ~Restore() { pthread_setschedparam(pthread_self(), policy, &param); }
+  } restore{policy, saved};
+  return make();
+}
+
 struct ClientResult {
   std::vector<double> round_trips_us;
   std::uint64_t lost = 0;         // no reply within the timeout (or not written)
@@ -77,13 +104,17 @@ int RunPlanLoad(const PlanLoadOptions& o) {
   if (!(o.setpoint_rate_hz >= 0.0 && o.setpoint_rate_hz <= 2000.0)) {
     throw std::invalid_argument("--setpoint-rate = " + std::to_string(o.setpoint_rate_hz) + ": must be in [0, 2000] Hz");
   }
+  if (o.monitor_priority < 0 || o.monitor_priority > 99) {
+    throw std::invalid_argument("--monitor-priority = " + std::to_string(o.monitor_priority) + ": must be in [0, 99]");
+  }
   if (o.service_pid < 0 || (o.service_pid > 0 && rss_kib(o.service_pid) < 0)) {
     throw std::invalid_argument("--service-pid = " + std::to_string(o.service_pid) + ": no such process to sample");
   }
 
   transport::Participant participant(transport::ForEnclave(o.dds, "operator"), "dockplan plan-bench clients");
   std::vector<std::unique_ptr<transport::PlanClient>> clients;
-  for (int c = 0; c < o.clients; ++c) clients.push_back(std::make_unique<transport::PlanClient>(participant));
+  const int client_objects = o.shared_client ? 1 : o.clients;
+  for (int c = 0; c < client_objects; ++c) clients.push_back(std::make_unique<transport::PlanClient>(participant));
   for (auto& client : clients) {
     if (!client->wait_for_service(std::chrono::seconds(60))) {
       throw std::runtime_error("no plan service on " + o.where + " within 60 s");
@@ -100,8 +131,9 @@ int RunPlanLoad(const PlanLoadOptions& o) {
   const auto t0 = Clock::now();
   if (o.setpoint_rate_hz > 0.0) {
     arrivals_s.reserve(static_cast<std::size_t>(o.setpoint_rate_hz * (o.seconds + 5.0)));
-    monitor_participant =
-        std::make_unique<transport::Participant>(transport::ForEnclave(o.dds, "bridge"), "dockplan plan-bench setpoints");
+    monitor_participant = with_fifo_priority(o.monitor_priority, [&] {
+      return std::make_unique<transport::Participant>(transport::ForEnclave(o.dds, "bridge"), "dockplan plan-bench setpoints");
+    });
     monitor = std::make_unique<transport::Reader<msg::JointSetpointPubSubType>>(
         *monitor_participant, transport::topics::kJointSetpoint, transport::qos::kStream,
         [&](msg::JointSetpoint& sp, const eprosima::fastdds::dds::SampleInfo&) {
@@ -137,7 +169,7 @@ int RunPlanLoad(const PlanLoadOptions& o) {
   const auto end = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
   for (int c = 0; c < o.clients; ++c) {
     threads.emplace_back([&, c] {
-      auto& client = *clients[static_cast<std::size_t>(c)];
+      auto& client = *clients[o.shared_client ? 0 : static_cast<std::size_t>(c)];
       auto& r = results[static_cast<std::size_t>(c)];
       r.round_trips_us.reserve(200000);
       msg::PlanRequest request;
@@ -174,10 +206,10 @@ int RunPlanLoad(const PlanLoadOptions& o) {
           ++r.crossed;
         }
       }
-      r.stray = client.stray_replies();
     });
   }
   for (auto& t : threads) t.join();
+  for (std::size_t k = 0; k < clients.size(); ++k) results[k].stray = clients[k]->stray_replies();
   const double measured_s = seconds_since(t0);
   recording = false;
   stop = true;
@@ -196,6 +228,7 @@ int RunPlanLoad(const PlanLoadOptions& o) {
 
   nlohmann::json out;
   out["clients"] = o.clients;
+  out["reply_readers"] = clients.size();
   out["seconds"] = measured_s;
   out["where"] = o.where;
   out["replies"] = all.size();
@@ -215,6 +248,7 @@ int RunPlanLoad(const PlanLoadOptions& o) {
       errors_us.push_back(std::abs(arrivals_s[k] - arrivals_s[k - 1] - period) * 1e6);
     }
     out["setpoints"] = {{"rate_hz", o.setpoint_rate_hz},
+                        {"monitor_priority", o.monitor_priority},
                         {"received", arrivals_s.size()},
                         {"expected", static_cast<std::uint64_t>(std::floor(measured_s * o.setpoint_rate_hz))},
                         {"sequence_gaps", setpoint_gaps},
@@ -240,8 +274,9 @@ int RunPlanLoad(const PlanLoadOptions& o) {
     std::cout << out.dump(2) << "\n";
   } else {
     const auto& rt = out["round_trip_us"];
-    std::printf("plan load on %s: %d clients for %.1f s, %zu replies (%.0f/s); lost %llu, crossed %llu, not OK %llu, stray %llu\n",
-                o.where.c_str(), o.clients, measured_s, all.size(), out["replies_per_s"].get<double>(),
+    std::printf("plan load on %s: %d clients (%zu reply %s) for %.1f s, %zu replies (%.0f/s); lost %llu, crossed %llu, "
+                "not OK %llu, stray %llu\n",
+                o.where.c_str(), o.clients, clients.size(), clients.size() == 1 ? "reader" : "readers", measured_s, all.size(), out["replies_per_s"].get<double>(),
                 static_cast<unsigned long long>(total.lost), static_cast<unsigned long long>(total.crossed),
                 static_cast<unsigned long long>(total.not_ok), static_cast<unsigned long long>(total.stray));
     if (!rt.is_null()) {

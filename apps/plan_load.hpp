@@ -14,11 +14,19 @@
 namespace dockplan::apps {
 
 struct PlanLoadOptions {
-  int clients = 16;                ///< concurrent clients, [1, 64]
+  int clients = 16;                ///< concurrent clients (threads), [1, 64]
+  /// false: one PlanClient per client thread, so each reply reaches every client's reply reader
+  /// (16 readers decode every reply; as 16 client processes would). true: the threads share one
+  /// PlanClient (call() is thread-safe), one reply reader, replies matched by sequence number.
+  bool shared_client = false;
   double seconds = 60.0;           ///< measuring time, s, (0, 3600]
   double timeout_s = 1.0;          ///< per request; a reply later than this is lost
   pid_t service_pid = 0;           ///< sample this process's RSS every second; 0: none
   double setpoint_rate_hz = 0.0;   ///< time rt/dockplan/joint_setpoint against this rate; 0: off
+  /// SCHED_FIFO priority, [0, 99], of the setpoint reader's participant threads (they inherit it
+  /// from the thread that creates them), as a real-time bridge would run its receiver; 0: the
+  /// default scheduler. Needs root or CAP_SYS_NICE; refused with a message otherwise.
+  int monitor_priority = 0;
   transport::ParticipantOptions dds;  ///< security_dir unresolved: clients take "operator", the setpoint reader "bridge"
   std::string where;               ///< what the output says about the DDS setup
   bool json = false;

@@ -1,19 +1,33 @@
 #!/usr/bin/env bash
-# load-test.sh [--security] [SECONDS [CLIENTS]]: the plan service under load while its docking
-# controller servos at 1 kHz against the simulated arm's bridge (1 kHz), on the lab arm
-# (models/hitl_4dof.urdf, models/studies/hitl.yaml). Runs `dockplan serve --rate 1000`,
+# load-test.sh [--security] [--shared-client] [SECONDS [CLIENTS]]: the plan service under load
+# while its docking controller servos at 1 kHz against the simulated arm's bridge (1 kHz), on the
+# lab arm (models/hitl_4dof.urdf, models/studies/hitl.yaml). Runs `dockplan serve --rate 1000`,
 # `dockplan bridge --device sim --rate 1000` and a scripted `dockplan vehicle` far up the path,
 # sends START, then `dockplan plan-bench --clients CLIENTS --seconds SECONDS` [60, 16] with the
 # service's RSS sampled and the setpoint stream timed; prints plan-bench's JSON and the phase at
-# the end. --security makes a fresh test keystore (scripts/make-security.sh) and runs every
-# process with its enclave. Inside its own network namespace (unshare -n) when allowed; loopback
-# only either way. Needs a Release build in ./build (DOCKPLAN_BUILD overrides).
+# the end.
+#   --shared-client  the client threads share one PlanClient (one reply reader) instead of one
+#                    each (then every reply reaches all CLIENTS reply readers)
+#   --security       a fresh test keystore (scripts/make-security.sh); every process runs with
+#                    its enclave
+# The controller's tick thread and the setpoint reader's DDS threads run SCHED_FIFO at
+# DOCKPLAN_LOAD_PRIORITY (default 80), as a real-time controller and bridge are deployed; 0 runs
+# them on the default scheduler (then the figure is mostly the scheduler's, not the controller's).
+# Inside its own network namespace (unshare -n) when allowed; loopback only either way. Needs a
+# Release build in ./build (DOCKPLAN_BUILD overrides).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
 security=0
-if [ "${1:-}" = "--security" ]; then security=1; shift; fi
+shared=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --security) security=1; shift ;;
+    --shared-client) shared=1; shift ;;
+    *) break ;;
+  esac
+done
 seconds="${1:-60}"
 clients="${2:-16}"
 exe="${DOCKPLAN_BUILD:-$root/build}/apps/dockplan"
@@ -23,10 +37,12 @@ if [ -z "${DOCKPLAN_LOAD_NETNS:-}" ] && unshare -n true 2>/dev/null; then
   export DOCKPLAN_LOAD_NETNS=1
   args=()
   [ "$security" = 1 ] && args+=(--security)
+  [ "$shared" = 1 ] && args+=(--shared-client)
   exec unshare -n bash -c 'ip link set lo up && exec "$@"' _ "$0" "${args[@]}" "$seconds" "$clients"
 fi
 
 domain="${DOCKPLAN_LOAD_DOMAIN:-7}"
+priority="${DOCKPLAN_LOAD_PRIORITY:-80}"
 work=$(mktemp -d /tmp/dockplan-load.XXXXXX)
 pids=()
 cleanup() {
@@ -44,7 +60,7 @@ fi
 dds=(--domain "$domain" "${sec[@]}")
 model="$root/models/hitl_4dof.urdf"
 
-"$exe" serve --model "$model" --study "$root/models/studies/hitl.yaml" --rate 1000 "${dds[@]}" \
+"$exe" serve --model "$model" --study "$root/models/studies/hitl.yaml" --rate 1000 --realtime-priority "$priority" "${dds[@]}" \
   2>"$work/serve.log" &
 serve_pid=$!
 pids+=("$serve_pid")
@@ -71,10 +87,10 @@ sleep 5  # preparation: the arm moves to the nominal pose, then servoing
 { "$exe" command reset --timeout 5 --domain "$domain" "${operator[@]}" --json 2>/dev/null || true; } | grep -q SERVOING \
   || echo "load-test.sh: note: not SERVOING yet when the load starts (see the phase at the end)" >&2
 
-echo "load-test.sh: plan-bench --clients $clients --seconds $seconds, security $([ "$security" = 1 ] && echo on || echo off), load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+echo "load-test.sh: plan-bench --clients $clients --seconds $seconds, security $([ "$security" = 1 ] && echo on || echo off), SCHED_FIFO $priority, load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 status=0
 "$exe" plan-bench --clients "$clients" --seconds "$seconds" --service-pid "$serve_pid" --setpoint-rate 1000 \
-  --json "${dds[@]}" || status=$?
+  --monitor-priority "$priority" $([ "$shared" = 1 ] && echo --shared-client) --json "${dds[@]}" || status=$?
 { "$exe" command reset --timeout 5 --domain "$domain" "${operator[@]}" --json 2>/dev/null || true; } \
   | sed 's/^/load-test.sh: phase at the end (a RESET probe, refused while servoing): /' >&2
 exit "$status"

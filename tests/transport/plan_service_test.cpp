@@ -181,6 +181,45 @@ TEST_F(PlanServiceTest, ConcurrentClientsEachGetTheirOwnReplies) {
   EXPECT_EQ(server.service().failed_writes(), 0u);
 }
 
+// 8 threads share one PlanClient (one reply reader), each asking for its own grid path: each
+// caller is woken by its own reply only, and gets the answer to its own offset every time.
+TEST_F(PlanServiceTest, ThreadsSharingOneClientEachGetTheirOwnReplies) {
+  auto server_participant = participant("server");
+  transport::PlanServer server(*server_participant, lookup);
+  auto client_participant = participant("client");
+  transport::PlanClient client(*client_participant);
+  constexpr int kThreads = 8;
+  constexpr int kRequests = 200;
+  std::atomic<int> answered{0}, wrong{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      const int i = t % 5, j = t / 5;
+      msg::PlanRequest request;
+      msg::PlanReply reply;
+      for (int r = 0; r < kRequests; ++r) {
+        request.heading_rad(std::numbers::pi);
+        request.pitch_rad(0.0);
+        request.offset_m({-0.2 + 0.1 * i, -0.2 + 0.1 * j});
+        if (client.call(request, reply, 10s) != CallStatus::kOk) {
+          ++wrong;
+          continue;
+        }
+        const bool right = reply.id().client_id() == client.client_id() &&
+                           reply.id().sequence_number() == request.id().sequence_number() &&
+                           std::abs(reply.offset_path_u_m() - (-0.2 + 0.1 * i)) < 1e-9 &&
+                           std::abs(reply.offset_path_v_m() - (-0.2 + 0.1 * j)) < 1e-9;
+        right ? ++answered : ++wrong;
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  EXPECT_EQ(answered.load(), kThreads * kRequests);
+  EXPECT_EQ(wrong.load(), 0);
+  EXPECT_EQ(client.stray_replies(), 0u);
+  EXPECT_EQ(server.service().served(), static_cast<std::uint64_t>(kThreads * kRequests));
+}
+
 TEST_F(PlanServiceTest, LateJoinerGetsTheDockingStatus) {
   auto server_participant = participant("server");
   transport::PlanServer server(*server_participant, lookup);

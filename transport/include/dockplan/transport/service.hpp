@@ -288,7 +288,8 @@ class ServiceClient {
   CallStatus call(Request& request, Reply& reply, std::chrono::nanoseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     if (!wait_for_service(deadline)) return CallStatus::kNoService;
-    Outstanding slot{&reply, 0, false};
+    Outstanding slot;
+    slot.reply = &reply;
     {
       std::lock_guard lock(mutex_);
       slot.sequence = ++last_sequence_;
@@ -300,7 +301,7 @@ class ServiceClient {
     params.related_sample_identity().writer_guid(replies_.guid());
     const bool written = requests_.write(request, params);
     std::unique_lock lock(mutex_);
-    if (written) arrived_.wait_until(lock, deadline, [&] { return slot.done; });
+    if (written) slot.arrived.wait_until(lock, deadline, [&] { return slot.done; });
     outstanding_.erase(std::find(outstanding_.begin(), outstanding_.end(), &slot));
     if (!written) return CallStatus::kWriteFailed;
     return slot.done ? CallStatus::kOk : CallStatus::kTimeout;
@@ -314,10 +315,13 @@ class ServiceClient {
   const MatchedPeers& reply_matches() const { return replies_.matched(); }
 
  private:
+  // One per call() in flight, on its caller's stack. Each has its own condition variable, so a
+  // reply wakes only the thread that waits for it, not every caller of a shared client.
   struct Outstanding {
-    Reply* reply;
-    std::uint64_t sequence;
-    bool done;
+    Reply* reply = nullptr;
+    std::uint64_t sequence = 0;
+    bool done = false;
+    std::condition_variable arrived;
   };
 
   static std::uint64_t random_id() {
@@ -329,24 +333,22 @@ class ServiceClient {
 
   void receive(Reply& reply) {
     if (reply.id().client_id() != client_id_) return;  // another client's reply
-    {
-      std::lock_guard lock(mutex_);
-      const auto it = std::find_if(outstanding_.begin(), outstanding_.end(), [&](Outstanding* o) {
-        return o->sequence == reply.id().sequence_number();
-      });
-      if (it == outstanding_.end() || (*it)->done) {
-        ++stray_;
-        return;
-      }
-      std::swap(*(*it)->reply, reply);
-      (*it)->done = true;
+    std::lock_guard lock(mutex_);
+    const auto it = std::find_if(outstanding_.begin(), outstanding_.end(), [&](Outstanding* o) {
+      return o->sequence == reply.id().sequence_number();
+    });
+    if (it == outstanding_.end() || (*it)->done) {
+      ++stray_;
+      return;
     }
-    arrived_.notify_all();
+    std::swap(*(*it)->reply, reply);
+    (*it)->done = true;
+    // Notified under the lock: once it is released the caller may return and destroy the slot.
+    (*it)->arrived.notify_one();
   }
 
   const std::uint64_t client_id_;
   std::mutex mutex_;
-  std::condition_variable arrived_;
   std::vector<Outstanding*> outstanding_;
   std::uint64_t last_sequence_ = 0;
   std::atomic<std::uint64_t> stray_{0};
