@@ -776,8 +776,8 @@ void DockingController::filter_prediction(double dt) {
   p.predicted_v_m = filtered_v_;
 }
 
-// The analysed pose of the nearest grid path nearest the current target (in seconds of joint
-// travel), or -1: the analysis's own start for the branch the arm is on.
+// Of the analysed poses of the nearest grid path, the one nearest the current target (in seconds
+// of joint travel): the analysis's pose on the branch the target is on; -1 when there is none.
 int DockingController::nearest_analysed_pose(const solver::ApproachPath& path) const {
   const DirectionAnalysis& direction =
       analysis_.directions[static_cast<std::size_t>(run_->direction_index)];
