@@ -181,6 +181,33 @@ TEST_F(PlanServiceTest, ConcurrentClientsEachGetTheirOwnReplies) {
   EXPECT_EQ(server.service().failed_writes(), 0u);
 }
 
+// Clients of one participant share its reply reader; each still gets only its own replies, a
+// client that goes away leaves the others served, and an id cannot be taken twice.
+TEST_F(PlanServiceTest, ClientsOfOneParticipantShareTheirReplyReader) {
+  auto server_participant = participant("server");
+  transport::PlanServer server(*server_participant, lookup);
+  auto client_participant = participant("clients");
+  auto first = std::make_unique<transport::PlanClient>(*client_participant, 11);
+  transport::PlanClient second(*client_participant, 12);
+  EXPECT_THROW(transport::PlanClient(*client_participant, 12), transport::TransportError);
+  ASSERT_TRUE(first->wait_for_service(10s));
+  ASSERT_TRUE(second.wait_for_service(10s));
+  auto ask = [](transport::PlanClient& client, double u) {
+    msg::PlanRequest request;
+    request.heading_rad(std::numbers::pi);
+    request.offset_m({u, 0.0});
+    msg::PlanReply reply;
+    EXPECT_EQ(client.call(request, reply, 10s), CallStatus::kOk);
+    EXPECT_EQ(reply.id().client_id(), client.client_id());
+    return reply.offset_path_u_m();
+  };
+  EXPECT_NEAR(ask(*first, -0.1), -0.1, 1e-9);
+  EXPECT_NEAR(ask(second, 0.1), 0.1, 1e-9);
+  first.reset();
+  EXPECT_NEAR(ask(second, 0.2), 0.2, 1e-9);
+  EXPECT_EQ(second.stray_replies(), 0u);
+}
+
 // 8 threads share one PlanClient (one reply reader), each asking for its own grid path: each
 // caller is woken by its own reply only, and gets the answer to its own offset every time.
 TEST_F(PlanServiceTest, ThreadsSharingOneClientEachGetTheirOwnReplies) {

@@ -4,8 +4,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -89,6 +91,20 @@ class Participant {
   eprosima::fastdds::dds::Topic* topic(const std::string& name,
                                        eprosima::fastdds::dds::TopicDataType* type);
 
+  /// The one T of this participant under key: made by make() (returning std::shared_ptr<T>) on
+  /// first use, shared while anyone holds it, made anew after the last holder let it go. Holders
+  /// must let go before the participant is destroyed. (ServiceClients of one service share their
+  /// reply reader this way.)
+  template <class T, class Make>
+  std::shared_ptr<T> shared(const std::string& key, Make&& make) {
+    const std::lock_guard lock(shared_mutex_);
+    std::weak_ptr<void>& slot = shared_[key];
+    if (auto existing = slot.lock()) return std::static_pointer_cast<T>(existing);
+    std::shared_ptr<T> made = make();
+    slot = made;
+    return made;
+  }
+
  private:
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
@@ -96,6 +112,8 @@ class Participant {
   int domain_id_ = 0;
   std::string enclave_;
   int participant_id_ = -1;  // chosen by the factory (see participant.cpp), -1 when the profile set it
+  std::mutex shared_mutex_;
+  std::unordered_map<std::string, std::weak_ptr<void>> shared_;
 };
 
 /// Validates options (domain range, profile file exists, periods, security folder exists) and

@@ -38,10 +38,12 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -257,27 +259,77 @@ enum class CallStatus {
 };
 const char* to_string(CallStatus status);
 
+template <class Service>
+class ServiceClient;
+
+/// The one reply reader of a service in a participant, shared by all its ServiceClients there: a
+/// reply is received and decoded once and handed to the client whose id it carries, instead of
+/// reaching (and being decoded by) one reader per client. Replies for ids not registered here are
+/// other participants' and are dropped.
+template <class Service>
+class ReplyRouter {
+ public:
+  using Reply = typename Service::ReplyType::type;
+
+  explicit ReplyRouter(Participant& participant)
+      : reader_(participant, Service::kReplyTopic, qos::kServiceReply,
+                [this](Reply& reply, const eprosima::fastdds::dds::SampleInfo&) { route(reply); }) {}
+
+  /// Throws TransportError when another client of this participant has the id.
+  void add(std::uint64_t client_id, ServiceClient<Service>* client) {
+    const std::lock_guard lock(mutex_);
+    if (!clients_.emplace(client_id, client).second) {
+      throw TransportError("client id " + std::to_string(client_id) + " of '" + std::string(Service::kReplyTopic) +
+                           "' is already taken by another client of this participant");
+    }
+  }
+  /// After it returns, the client gets no more replies.
+  void remove(std::uint64_t client_id) {
+    const std::lock_guard lock(mutex_);
+    clients_.erase(client_id);
+  }
+  const Reader<typename Service::ReplyType>& reader() const { return reader_; }
+
+ private:
+  void route(Reply& reply) {
+    const std::lock_guard lock(mutex_);  // held while the client takes it: remove() waits for that
+    const auto it = clients_.find(reply.id().client_id());
+    if (it != clients_.end()) it->second->receive(reply);
+  }
+
+  std::mutex mutex_;
+  std::unordered_map<std::uint64_t, ServiceClient<Service>*> clients_;
+  Reader<typename Service::ReplyType> reader_;  // last: destroyed first, no route() after it
+};
+
 /// Sends requests and waits for their replies. call() is thread-safe: several threads may have
-/// requests outstanding on one client.
+/// requests outstanding on one client. The clients of a service in one participant share one
+/// reply reader (ReplyRouter).
 template <class Service>
 class ServiceClient {
  public:
   using Request = typename Service::RequestType::type;
   using Reply = typename Service::ReplyType::type;
 
-  /// client_id 0 picks a random nonzero id.
+  /// client_id 0 picks a random nonzero id. Throws TransportError when another client of this
+  /// service in the participant has the id.
   explicit ServiceClient(Participant& participant, std::uint64_t client_id = 0)
       : client_id_(client_id != 0 ? client_id : random_id()),
         requests_(participant, Service::kRequestTopic, qos::kService),
-        replies_(participant, Service::kReplyTopic, qos::kServiceReply,
-                 [this](Reply& reply, const eprosima::fastdds::dds::SampleInfo&) { receive(reply); }) {
+        router_(participant.shared<ReplyRouter<Service>>(std::string(Service::kReplyTopic), [&] {
+          return std::make_shared<ReplyRouter<Service>>(participant);
+        })) {
     outstanding_.reserve(16);
+    router_->add(client_id_, this);
   }
+  ~ServiceClient() { router_->remove(client_id_); }
+  ServiceClient(const ServiceClient&) = delete;
+  ServiceClient& operator=(const ServiceClient&) = delete;
 
   /// True once a server matched both the request writer and the reply reader.
   bool wait_for_service(std::chrono::steady_clock::time_point deadline) const {
     return requests_.matched().wait_for_count(1, deadline) &&
-           replies_.matched().wait_for_count(1, deadline);
+           router_->reader().matched().wait_for_count(1, deadline);
   }
   bool wait_for_service(std::chrono::nanoseconds timeout) const {
     return wait_for_service(std::chrono::steady_clock::now() + timeout);
@@ -298,7 +350,7 @@ class ServiceClient {
     request.id().client_id(client_id_);
     request.id().sequence_number(slot.sequence);
     eprosima::fastrtps::rtps::WriteParams params;
-    params.related_sample_identity().writer_guid(replies_.guid());
+    params.related_sample_identity().writer_guid(router_->reader().guid());
     const bool written = requests_.write(request, params);
     std::unique_lock lock(mutex_);
     if (written) slot.arrived.wait_until(lock, deadline, [&] { return slot.done; });
@@ -312,7 +364,7 @@ class ServiceClient {
   /// duplicates). Stays 0 when every reply is answered exactly once in time.
   std::uint64_t stray_replies() const { return stray_.load(); }
   const MatchedPeers& request_matches() const { return requests_.matched(); }
-  const MatchedPeers& reply_matches() const { return replies_.matched(); }
+  const MatchedPeers& reply_matches() const { return router_->reader().matched(); }
 
  private:
   // One per call() in flight, on its caller's stack. Each has its own condition variable, so a
@@ -331,8 +383,8 @@ class ServiceClient {
     return id;
   }
 
-  void receive(Reply& reply) {
-    if (reply.id().client_id() != client_id_) return;  // another client's reply
+  friend class ReplyRouter<Service>;
+  void receive(Reply& reply) {  // a reply with this client's id
     std::lock_guard lock(mutex_);
     const auto it = std::find_if(outstanding_.begin(), outstanding_.end(), [&](Outstanding* o) {
       return o->sequence == reply.id().sequence_number();
@@ -353,7 +405,7 @@ class ServiceClient {
   std::uint64_t last_sequence_ = 0;
   std::atomic<std::uint64_t> stray_{0};
   Writer<typename Service::RequestType> requests_;
-  Reader<typename Service::ReplyType> replies_;  // destroyed first: no receive() after it
+  std::shared_ptr<ReplyRouter<Service>> router_;  // the destructor stops receive() first
 };
 
 }  // namespace dockplan::transport
