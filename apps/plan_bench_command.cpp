@@ -302,7 +302,7 @@ Command add_plan_bench_command(CLI::App& app) {
   sub->add_option("--setpoint-rate", args->setpoint_rate_hz,
                   "load mode: time the controller's rt/dockplan/joint_setpoint stream against this rate, Hz");
   sub->add_flag("--shared-client", args->shared_client,
-                "load mode: the client threads share one PlanClient (one reply reader) instead of one each");
+                "load mode: the client threads share one PlanClient instead of one each");
   sub->add_option("--monitor-priority", args->monitor_priority,
                   "load mode: SCHED_FIFO priority 1-99 of the setpoint reader's DDS threads, as a real-time bridge "
                   "runs them (0: default scheduler; needs root or CAP_SYS_NICE)")

@@ -228,7 +228,7 @@ int RunPlanLoad(const PlanLoadOptions& o) {
 
   nlohmann::json out;
   out["clients"] = o.clients;
-  out["reply_readers"] = clients.size();
+  out["plan_clients"] = clients.size();
   out["seconds"] = measured_s;
   out["where"] = o.where;
   out["replies"] = all.size();
@@ -274,9 +274,9 @@ int RunPlanLoad(const PlanLoadOptions& o) {
     std::cout << out.dump(2) << "\n";
   } else {
     const auto& rt = out["round_trip_us"];
-    std::printf("plan load on %s: %d clients (%zu reply %s) for %.1f s, %zu replies (%.0f/s); lost %llu, crossed %llu, "
+    std::printf("plan load on %s: %d clients (%zu PlanClient %s) for %.1f s, %zu replies (%.0f/s); lost %llu, crossed %llu, "
                 "not OK %llu, stray %llu\n",
-                o.where.c_str(), o.clients, clients.size(), clients.size() == 1 ? "reader" : "readers", measured_s, all.size(), out["replies_per_s"].get<double>(),
+                o.where.c_str(), o.clients, clients.size(), clients.size() == 1 ? "object" : "objects", measured_s, all.size(), out["replies_per_s"].get<double>(),
                 static_cast<unsigned long long>(total.lost), static_cast<unsigned long long>(total.crossed),
                 static_cast<unsigned long long>(total.not_ok), static_cast<unsigned long long>(total.stray));
     if (!rt.is_null()) {

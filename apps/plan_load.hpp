@@ -15,9 +15,9 @@ namespace dockplan::apps {
 
 struct PlanLoadOptions {
   int clients = 16;                ///< concurrent clients (threads), [1, 64]
-  /// false: one PlanClient per client thread, so each reply reaches every client's reply reader
-  /// (16 readers decode every reply; as 16 client processes would). true: the threads share one
-  /// PlanClient (call() is thread-safe), one reply reader, replies matched by sequence number.
+  /// false: one PlanClient per client thread; true: the threads share one PlanClient (call() is
+  /// thread-safe; replies matched by sequence number). Either way the clients of the one
+  /// participant share one reply reader.
   bool shared_client = false;
   double seconds = 60.0;           ///< measuring time, s, (0, 3600]
   double timeout_s = 1.0;          ///< per request; a reply later than this is lost

@@ -6,8 +6,7 @@
 # sends START, then `dockplan plan-bench --clients CLIENTS --seconds SECONDS` [60, 16] with the
 # service's RSS sampled and the setpoint stream timed; prints plan-bench's JSON and the phase at
 # the end.
-#   --shared-client  the client threads share one PlanClient (one reply reader) instead of one
-#                    each (then every reply reaches all CLIENTS reply readers)
+#   --shared-client  the client threads share one PlanClient instead of one each
 #   --security       a fresh test keystore (scripts/make-security.sh); every process runs with
 #                    its enclave
 # The controller's tick thread and the setpoint reader's DDS threads run SCHED_FIFO at
