@@ -808,7 +808,6 @@ int DockingController::nearest_analysed_pose(const solver::ApproachPath& path) c
 // waits until it can have (reach_until_s_): the arm cannot be on it at once.
 std::optional<PhaseEvent> DockingController::update_target(Phase phase, const solver::ApproachPath& path,
                                                            double now_s, double dt) {
-  target_jumped_ = false;
   std::optional<solver::DockingPose> pose = poses_.solve_fast(path, target_q_);
   if (!pose) pose = poses_.solve_fast(path, cmd_q_);
   if (!pose) {
@@ -832,7 +831,6 @@ std::optional<PhaseEvent> DockingController::update_target(Phase phase, const so
       } else if (reach > prediction_.time_to_capture_s) {
         refused = "a jump of the docking pose the arm cannot make before the vehicle arrives";
       } else {
-        target_jumped_ = true;
         reach_until_s_ = std::max(reach_until_s_, now_s + reach + kReachMargin_s);
       }
     }
@@ -914,25 +912,20 @@ std::optional<PhaseEvent> DockingController::tick_servoing(Phase phase, double n
     hold(dt);
     return event;
   }
-  if (phase == Phase::kServoing) {
-    if (restarted) {
-      // The arm cannot be on the new path at once, as on entering SERVOING: the tracking-error
-      // bound waits its grace again (a stalled arm is still caught once it has passed).
-      grace_t0_ = now_s;
-      maybe_request_replan(now_s, "the filter restarted");
-    } else if (target_jumped_ && time_to_reach() > prediction_.time_to_capture_s) {
-      maybe_request_replan(now_s, "the IK target jumped beyond the online step's reach");
-    }
+  // A jump of the IK target alone needs no re-plan: update_target takes only one the arm can
+  // make before the vehicle arrives.
+  if (phase == Phase::kServoing && restarted) {
+    // The arm cannot be on the new path at once, as on entering SERVOING: the tracking-error
+    // bound waits its grace again (a stalled arm is still caught once it has passed).
+    grace_t0_ = now_s;
+    maybe_request_replan(now_s, "the filter restarted");
   }
   pick_up_replan(now_s);
   if (!track_replan(now_s, dt)) step_toward(target_q_, target_qd_, dt);
   return judge_tracking(phase, path, now_s, dt);
 }
 
-// The slowest joint's least time from the commanded state to rest on the IK target, s.
-double DockingController::time_to_reach() const { return time_to(target_q_); }
-
-// ... and to rest on q, s.
+// The slowest joint's least time from the commanded state to rest on q, s.
 double DockingController::time_to(const solver::JointVector& q) const {
   double t = 0.0;
   for (int i = 0; i < chain_.dof(); ++i) {

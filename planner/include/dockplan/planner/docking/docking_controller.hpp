@@ -124,8 +124,10 @@ struct ControllerOptions {
   /// The preparation motion (used when a clearance model is given).
   solver::PreparationOptions preparation;
   /// Re-plan with Ipopt when the predicted docking pose jumps [true]: the filter restarted after
-  /// a real jump of the vehicle, or the new IK target jumped farther than the online step can
-  /// follow within the time to capture. The time-optimal interception (solver::
+  /// a real jump of the vehicle. (A jump of the IK target alone, a branch change or a step along
+  /// the docking-pose curve, is followed by the online step, and only when the arm can make it at
+  /// its limits before the vehicle arrives; else the tick counts an IK failure and keeps its
+  /// target.) The time-optimal interception (solver::
   /// InterceptionPlanner) is solved on the controller's re-plan worker from the commanded state;
   /// the tick keeps servoing meanwhile and tracks the finished plan while it agrees with the
   /// prediction. false: the online step alone follows every jump. The plan arrives at the grasp
@@ -202,8 +204,7 @@ struct StatusSnapshot {
   /// Why the latest re-plan was dropped ("" when none), e.g. "stale: picked up 0.62 s after its
   /// request (replan_max_age_s = 0.5)".
   std::string last_replan_drop;
-  /// What started the latest re-plan ("" when none): "the filter restarted", or "the IK target
-  /// jumped beyond the online step's reach".
+  /// What started the latest re-plan ("" when none): "the filter restarted".
   std::string last_replan_cause;
 };
 
@@ -323,7 +324,6 @@ class DockingController {
   bool track_replan(double now_s, double dt);
   template <typename... Args>
   void drop_replan(fmt::format_string<Args...> pattern, Args&&... args);
-  double time_to_reach() const;
 
   const solver::KinematicChain& chain_;
   const solver::ClearanceModel* clearance_;
@@ -454,7 +454,6 @@ class DockingController {
   std::array<char, 160> replan_drop_{};
   const char* replan_cause_ = "";  // a string literal
   std::uint64_t phase_entries_ = 0;  // a re-plan belongs to the phase entry that requested it
-  bool target_jumped_ = false;  // the latest IK target moved faster than a joint can
   VehicleEstimate estimate_;    // this tick's estimate, extrapolated to now
   double state_timeout_now_s_ = 0.0;  // the vehicle-state timeout the latest tick applied
 
