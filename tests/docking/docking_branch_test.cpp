@@ -61,7 +61,6 @@ struct BranchRecord {
   Phase final_phase = Phase::kIdle;
   std::string reason;
   double max_tracking_error_m = 0.0;  // once the tracking-error bound applies
-  double max_target_step_m = 0.0;     // largest change of the predicted grasp point's TCP target
   int limit_violations = 0;
 };
 
