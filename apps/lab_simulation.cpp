@@ -220,12 +220,8 @@ SimSummary RunLabSimulation(const hardware::Scenario& scenario_in, const std::fi
                                                   transport::qos::kState);
   transport::Writer<msg::AuvStatePubSubType> sensor_writer(sensor_participant, transport::topics::kAuvState,
                                                            transport::qos::kStream);
-  // The logger requests no deadline (compatible with the planner's offered one): a wall-clock
-  // deadline means nothing to a log in simulated time, and each sample would restart its timer.
-  transport::TopicQos logger_qos = transport::qos::kStream;
-  logger_qos.deadline_s = 0.0;
   Latest<msg::JointSetpointPubSubType> logged_setpoints(logger_participant, transport::topics::kJointSetpoint,
-                                                        logger_qos);
+                                                        transport::qos::kStreamReader);
   transport::CommandClient client(operator_participant);
 
   wait_matched(scenario_writer.matched(), 1, "gantry setpoint → gantry bridge");

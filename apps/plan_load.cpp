@@ -135,7 +135,7 @@ int RunPlanLoad(const PlanLoadOptions& o) {
       return std::make_unique<transport::Participant>(transport::ForEnclave(o.dds, "bridge"), "dockplan plan-bench setpoints");
     });
     monitor = std::make_unique<transport::Reader<msg::JointSetpointPubSubType>>(
-        *monitor_participant, transport::topics::kJointSetpoint, transport::qos::kStream,
+        *monitor_participant, transport::topics::kJointSetpoint, transport::qos::kStreamReader,
         [&](msg::JointSetpoint& sp, const eprosima::fastdds::dds::SampleInfo&) {
           const double now = seconds_since(t0);
           if (!recording) return;

@@ -82,19 +82,6 @@ BridgeCounters BridgeCore::counters() const {
 
 // ---- arm ----
 
-namespace {
-
-// The setpoint stream without a requested deadline: the bridge's watchdog (0.1 s by default) is
-// its stall detection, and a DDS deadline timer would only be restarted at every sample. A reader
-// that requests none matches the planner's offered deadline.
-transport::TopicQos setpoint_qos() {
-  transport::TopicQos qos = transport::qos::kStream;
-  qos.deadline_s = 0.0;
-  return qos;
-}
-
-}  // namespace
-
 struct ArmBridge::Endpoints {
   transport::Writer<sensor_msgs::msg::JointStatePubSubType> states;
   transport::Reader<msg::JointSetpointPubSubType> setpoints;
@@ -102,7 +89,7 @@ struct ArmBridge::Endpoints {
 
   Endpoints(transport::Participant& p, BridgeCore& core)
       : states(p, transport::topics::kJointStates, transport::qos::kState),
-        setpoints(p, transport::topics::kJointSetpoint, setpoint_qos(),
+        setpoints(p, transport::topics::kJointSetpoint, transport::qos::kStreamReader,
                   [&core](msg::JointSetpoint& s, const eprosima::fastdds::dds::SampleInfo&) {
                     core.offer({std::move(s.names()), std::move(s.position()), std::move(s.velocity()),
                                 std::move(s.acceleration())});

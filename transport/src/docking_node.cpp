@@ -71,7 +71,7 @@ DockingNode::DockingNode(Participant& participant, docking::DockingController& c
                                participant, topics::kDockingStatus, qos::kStatus)),
       status_(status ? status : own_status_.get()),
       setpoints_(participant, topics::kJointSetpoint, qos::kStream),
-      vehicle_states_(participant, topics::kAuvState, qos::kStream,
+      vehicle_states_(participant, topics::kAuvState, qos::kStreamReader,
                       [this](msg::AuvState& state, const eprosima::fastdds::dds::SampleInfo&) {
                         on_vehicle_state(state);
                       }),

@@ -39,10 +39,16 @@ struct TopicQos {
 };
 
 namespace qos {
-/// rt/dockplan/auv_state, joint_setpoint: a newer sample replaces an old one; a silent stream
-/// is noticed within the deadline.
+/// rt/dockplan/auv_state, joint_setpoint as written: a newer sample replaces an old one; the
+/// offered deadline lets any reader that asks for one notice a silent stream.
 inline constexpr TopicQos kStream{.reliable = false, .transient_local = false, .depth = 1,
                                   .deadline_s = 0.5, .liveliness_lease_s = 0.0};
+/// The same streams as this project's readers take them: no requested deadline (compatible with
+/// the offered one). Each has its own staleness check (the controller's state timeout, the
+/// bridge's watchdog), and a requested deadline's timer is restarted, waking Fast DDS's event
+/// thread, at every sample: 1000 times a second on the setpoint stream.
+inline constexpr TopicQos kStreamReader{.reliable = false, .transient_local = false, .depth = 1,
+                                        .deadline_s = 0.0, .liveliness_lease_s = 0.0};
 /// rt/dockplan/joint_states, gantry_*: best effort, keep last 1, no deadline.
 inline constexpr TopicQos kState{.reliable = false, .transient_local = false, .depth = 1,
                                  .deadline_s = 0.0, .liveliness_lease_s = 0.0};
