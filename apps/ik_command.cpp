@@ -79,8 +79,13 @@ std::string nearest_text(const solver::KinematicChain& chain, const solver::Near
   }
 }
 
-std::string reason_text(solver::NoPoseReason reason) {
+std::string reason_text(const solver::DockingPoseSolver& solver, const solver::ApproachPath& path,
+                        solver::NoPoseReason reason) {
   switch (reason) {
+    case solver::NoPoseReason::kOutOfPlane:
+      return "out of the arm's plane: this arm keeps its TCP and gripper axis in one plane that only the " +
+             solver.chain().joint(solver.turning_joint()).name + " joint turns, so it docks only paths lying in "
+             "such a plane; this path is " + fixed(solver.plane_distance(path), 3) + " m from the nearest";
     case solver::NoPoseReason::kOutOfReach:
       return "out of reach: the path passes farther from the first joint than any configuration reaches";
     case solver::NoPoseReason::kJointLimits:
@@ -134,6 +139,7 @@ int run_ik(const IkArgs& args) {
                           {"mode", args.mode},               {"reference_link", reference_link},
                           {"poses", poses}};
     if (result.poses.empty()) out["reason"] = std::string(solver::to_string(result.reason));
+    if (solver.docks_in_plane_only()) out["plane_distance_m"] = solver.plane_distance(path);
     if (nearest && nearest->binding != solver::NoPoseReason::kNone) {
       out["nearest_attempt"] = {
           {"binding", std::string(solver::to_string(nearest->binding))},
@@ -157,7 +163,7 @@ int run_ik(const IkArgs& args) {
   if (result.poses.empty()) {
     const std::string why = nearest && nearest->binding != solver::NoPoseReason::kNone
                                 ? nearest_text(chain, *nearest)
-                                : reason_text(result.reason);
+                                : reason_text(solver, path, result.reason);
     std::printf("no docking pose: %s\n", why.c_str());
     return kExitNo;
   }

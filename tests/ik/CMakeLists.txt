@@ -7,3 +7,7 @@ dockplan_test(solver_fast_ik_allocation_test
   SOURCES fast_ik_allocation_test.cpp
   DEPENDS dockplan::solver
   LABELS solver)
+dockplan_test(solver_planar_arm_test
+  SOURCES planar_arm_test.cpp
+  DEPENDS dockplan::solver
+  LABELS solver)

@@ -1,9 +1,11 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "ik/chain_structure.hpp"
 #include "ik/docking_pose_constrained.hpp"
 #include "ik/docking_pose_fast.hpp"
 #include "dockplan/solver/collision/clearance.hpp"
@@ -51,6 +53,7 @@ std::string_view to_string(NoPoseReason reason) {
     case NoPoseReason::kCollision: return "collision";
     case NoPoseReason::kNotFound: return "not found";
     case NoPoseReason::kSolverError: return "solver error";
+    case NoPoseReason::kOutOfPlane: return "out of plane";
   }
   return "unknown";
 }
@@ -94,6 +97,41 @@ DockingPoseSolver::DockingPoseSolver(const KinematicChain& chain, const Clearanc
     seeds_.push_back(q);
   }
   reach_bound_m_ = reach_upper_bound(chain);
+  {
+    // Judged at configurations of their own, so that it holds with any number of seeds.
+    std::vector<JointVector> samples;
+    for (int k = 0; k < 6; ++k) {
+      JointVector q(n);
+      for (int i = 0; i < n; ++i) {
+        const auto [lo, hi] = seed_range(chain.joint(i));
+        q[i] = lo + (hi - lo) * halton(k + 101, kPrimes[i]);
+      }
+      samples.push_back(q);
+    }
+    auto structure = std::make_shared<internal::ChainStructure>(internal::ChainStructure::Of(chain, options.mode, samples));
+    // Seeds that differ only in a free joint converge to poses that differ only there: hold it.
+    for (const int i : structure->free_joints) {
+      const Joint& j = chain.joint(i);
+      const double fixed = !options.reference.empty() ? options.reference[static_cast<std::size_t>(i)]
+                           : j.type == JointType::kContinuous ? 0.0
+                                                              : 0.5 * (j.limits.lower + j.limits.upper);
+      for (JointVector& q : seeds_) q[i] = fixed;
+    }
+    structure_ = std::move(structure);
+  }
+}
+
+double DockingPoseSolver::plane_distance(const ApproachPath& path) const {
+  return structure_ ? structure_->plane_distance(path) : std::numeric_limits<double>::quiet_NaN();
+}
+
+bool DockingPoseSolver::docks_in_plane_only() const { return structure_ && structure_->planar; }
+
+int DockingPoseSolver::turning_joint() const { return structure_ ? structure_->turning_joint : -1; }
+
+const std::vector<int>& DockingPoseSolver::free_joints() const {
+  static const std::vector<int> kNone;
+  return structure_ ? structure_->free_joints : kNone;
 }
 
 void DockingPoseSolver::check_seed(const JointVector& seed, const char* what) const {
@@ -115,7 +153,11 @@ NoPoseReason DockingPoseSolver::reach_check(const ApproachPath& path) const {
   // would turn away paths the arm can grasp.
   const double distance =
       point_line_distance(chain_.joint(0).X_PJ.translation(), path.p_DP(), path.direction().d());
-  return distance > reach_bound_m_ + 1e-9 ? NoPoseReason::kOutOfReach : NoPoseReason::kNone;
+  if (distance > reach_bound_m_ + 1e-9) return NoPoseReason::kOutOfReach;
+  // A docking pose has its TCP on the path, in the arm's plane: a path off every plane the arm
+  // turns to has residual at least its distance from the nearest.
+  if (docks_in_plane_only() && plane_distance(path) > options_.tolerance) return NoPoseReason::kOutOfPlane;
+  return NoPoseReason::kNone;
 }
 
 void DockingPoseSolver::wrap_into_limits(JointVector* q) const {
@@ -208,9 +250,9 @@ std::optional<DockingPose> DockingPoseSolver::constrained(const ApproachPath& pa
 std::optional<DockingPose> DockingPoseSolver::solve_one(const ApproachPath& path,
                                                         const JointVector& seed) const {
   if (auto pose = solve_fast(path, seed)) return pose;
-  if (reach_check(path) == NoPoseReason::kOutOfReach) return std::nullopt;
+  if (reach_check(path) != NoPoseReason::kNone) return std::nullopt;
   for (const JointVector& s : seeds_) {
-    if (auto pose = solve_fast(path, s)) return pose;
+    if (auto pose = solve_fast(path, aligned(path, s))) return pose;
   }
   if (auto pose = solve_constrained(path, seed)) return pose;
   const int attempts = std::min<int>(options_.constrained_attempts, static_cast<int>(seeds_.size()));
@@ -218,6 +260,16 @@ std::optional<DockingPose> DockingPoseSolver::solve_one(const ApproachPath& path
     if (auto pose = solve_constrained(path, seeds_[k])) return pose;
   }
   return std::nullopt;
+}
+
+JointVector DockingPoseSolver::aligned(const ApproachPath& path, const JointVector& seed) const {
+  // On a planar arm the turning joint alone decides whether the arm's plane holds the path; the
+  // rows that say so are dependent at every docking pose, so LM from a seed turned elsewhere
+  // converges slowly or not at all. Turned exactly, only the in-plane problem is left.
+  if (!docks_in_plane_only()) return seed;
+  JointVector q = seed;
+  structure_->align(chain_, path, &q);
+  return q;
 }
 
 void DockingPoseSolver::add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const {
@@ -239,8 +291,8 @@ std::vector<DockingPose> DockingPoseSolver::solve_from(const ApproachPath& path,
 PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
                                        std::span<const JointVector> warm_starts) const {
   PathPoses out;
-  if (reach_check(path) == NoPoseReason::kOutOfReach) {
-    out.reason = NoPoseReason::kOutOfReach;
+  if (const NoPoseReason geometry = reach_check(path); geometry != NoPoseReason::kNone) {
+    out.reason = geometry;
     return out;
   }
   const internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
@@ -260,7 +312,7 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
     }
   };
   for (const JointVector& seed : warm_starts) try_seed(seed);
-  for (const JointVector& seed : seeds_) try_seed(seed);
+  for (const JointVector& seed : seeds_) try_seed(aligned(path, seed));
 
   // Ipopt can find what the unconstrained LM cannot: where the solution set is a continuum
   // (redundant arm, axis mode), the bounds and the clearance constraints move the pose along it to

@@ -2,6 +2,7 @@
 // Docking-pose IK: joint configurations at which the TCP frame equals the AUV's grasp frame
 // somewhere along an approach path (docs/design.md "Words").
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -15,6 +16,9 @@
 namespace dockplan::solver {
 
 class ClearanceModel;
+namespace internal {
+struct ChainStructure;
+}
 
 /// Which rotations of the grasp frame a docking pose must match.
 enum class OrientationMode {
@@ -34,7 +38,9 @@ struct DockingPose {
 /// Why a path has no docking pose, where known.
 /// kSolverError: no pose was found and a constrained solve ended in an Ipopt error (invalid
 /// number, internal error, memory...), so the path may still have one.
-enum class NoPoseReason { kNone, kOutOfReach, kJointLimits, kCollision, kNotFound, kSolverError };
+/// kOutOfPlane: an arm that keeps its TCP and TCP x axis in one plane turned by one joint
+/// (DockingPoseSolver::plane_distance()), and a path in no such plane.
+enum class NoPoseReason { kNone, kOutOfReach, kJointLimits, kCollision, kNotFound, kSolverError, kOutOfPlane };
 std::string_view to_string(NoPoseReason reason);
 
 /// Settings of DockingPoseSolver; defaults in brackets.
@@ -120,8 +126,23 @@ class DockingPoseSolver {
   bool verify(const ApproachPath& path, const JointVector& q, DockingPose* pose) const;
 
   /// Why path has no docking pose, judged from its geometry alone: kOutOfReach when the path
-  /// line passes farther from the first joint's origin than reach_upper_bound(), else kNone.
+  /// line passes farther from the first joint's origin than reach_upper_bound(), kOutOfPlane
+  /// when plane_distance() exceeds the tolerance, else kNone.
   NoPoseReason reach_check(const ApproachPath& path) const;
+
+  /// A planar arm keeps its TCP and the TCP's x axis in one plane that only one joint, the
+  /// turning joint, turns (yaw, pitches and a roll about the TCP x axis, perhaps on a rail along
+  /// the yaw axis): in either mode it docks only paths lying in one of those planes. The path
+  /// line's distance from the nearest of them, m; NaN for other arms.
+  double plane_distance(const ApproachPath& path) const;
+  /// True for a planar arm (see plane_distance()).
+  bool docks_in_plane_only() const;
+  /// A planar arm's turning joint; -1 for other arms.
+  int turning_joint() const;
+  /// Joints the docking conditions of this mode do not depend on (axis mode: a roll about the
+  /// TCP x axis with the TCP on it). A solve leaves them at the seed's value; the deterministic
+  /// seeds hold them at options().reference, else mid-range, so their poses do not differ by them.
+  const std::vector<int>& free_joints() const;
 
   const KinematicChain& chain() const { return chain_; }
   const DockingPoseOptions& options() const { return options_; }
@@ -142,6 +163,8 @@ class DockingPoseSolver {
   std::optional<DockingPose> constrained(const ApproachPath& path, const JointVector& seed,
                                          bool* ipopt_error) const;
   void add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const;
+  // seed with a planar arm's turning joint turned to the path's plane (else seed itself).
+  JointVector aligned(const ApproachPath& path, const JointVector& seed) const;
 
   const KinematicChain& chain_;
   const ClearanceModel* clearance_;
@@ -149,6 +172,7 @@ class DockingPoseSolver {
   JointVector weights_;
   std::vector<JointVector> seeds_;
   double reach_bound_m_ = 0.0;  // reach_upper_bound(chain_), m
+  std::shared_ptr<const internal::ChainStructure> structure_;
 };
 
 }  // namespace dockplan::solver
