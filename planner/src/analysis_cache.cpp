@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "dockplan/planner/analysis_files.hpp"
+#include "dockplan/solver/collision/mesh_sources.hpp"
 #include "dockplan/solver/kinematics/joint_limits_yaml.hpp"
 #include "atomic_file.hpp"
 
@@ -19,7 +20,7 @@ namespace dockplan::planner {
 namespace {
 
 // Bump when the analysis computes something different from the same inputs.
-constexpr const char* kAlgorithmVersion = "dockplan-analysis-algorithm-1";
+constexpr const char* kAlgorithmVersion = "dockplan-analysis-algorithm-2";
 constexpr const char* kManifest = "files.txt";
 
 std::string read_bytes(const std::filesystem::path& path) {
@@ -28,6 +29,20 @@ std::string read_bytes(const std::filesystem::path& path) {
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();
+}
+
+// What the clearance model reads besides the URDF: each collision mesh, the file --package-path
+// resolves it to and that file's bytes, or that none was found (a bounding capsule stands in).
+nlohmann::json collision_meshes(const ModelFiles& model) {
+  nlohmann::json meshes = nlohmann::json::array();
+  for (const auto& mesh : solver::collision_mesh_sources(model.urdf, model.package_paths)) {
+    const bool found = !mesh.file.empty();
+    meshes.push_back({{"link", mesh.link},
+                      {"filename", mesh.filename},
+                      {"file", found ? std::filesystem::absolute(mesh.file).lexically_normal().string() : ""},
+                      {"sha256", found ? file_sha256(mesh.file) : ""}});
+  }
+  return meshes;
 }
 
 }  // namespace
@@ -69,6 +84,12 @@ std::string analysis_cache_key(const ModelFiles& model, const Study& study, cons
       {"srdf", model.srdf.empty() ? "" : file_sha256(model.srdf)},
       {"study", study_to_json(study)},
       {"pose_search", pose_search_to_json(options.search)}};
+  // Meshes matter only to collision checking; without it a mesh edit leaves the result as it is.
+  if (study.collision_checking) {
+    nlohmann::json with_meshes = inputs;
+    with_meshes["collision_meshes"] = collision_meshes(model);
+    return sha256_hex(with_meshes.dump());
+  }
   return sha256_hex(inputs.dump());
 }
 

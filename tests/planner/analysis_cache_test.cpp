@@ -172,6 +172,55 @@ TEST(AnalysisCacheRoot, FollowsXdgCacheHome) {
   EXPECT_EQ(AnalysisCache::default_root(), fs::path("/home/someone/.cache/dockplan"));
 }
 
+// A private copy of the vendor-style model whose collision geometry is package:// meshes.
+class MeshCacheKeyTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) /
+           ("dockplan_mesh_key_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+    fs::remove_all(dir_);
+    fs::copy(fs::path(DOCKPLAN_SOURCE_DIR) / "tests/data/vendor", dir_, fs::copy_options::recursive);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string key(bool collision = true, bool with_packages = true) const {
+    ModelFiles files = find_model_files(dir_ / "vendor_6dof.urdf");
+    if (with_packages) files.package_paths.push_back(dir_ / "packages");
+    Study study = load_study(dir_ / "vendor_6dof.study.yaml");
+    study.collision_checking = collision;
+    return analysis_cache_key(files, study, {});
+  }
+  fs::path mesh(const char* name) const {
+    return dir_ / "packages/vendor_6dof_description/meshes/collision" / name;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(MeshCacheKeyTest, AChangedMeshChangesTheKey) {
+  const std::string before = key();
+  EXPECT_EQ(before, key());
+  std::ofstream(mesh("upper_arm.stl"), std::ios::app | std::ios::binary) << " ";
+  EXPECT_NE(before, key());
+}
+
+TEST_F(MeshCacheKeyTest, AMeshAppearingOrAnotherPackagePathChangesTheKey) {
+  const std::string before = key();
+  // forearm.stl is absent (a capsule stands in); once it exists, the model is another.
+  fs::copy_file(mesh("upper_arm.stl"), mesh("forearm.stl"));
+  const std::string with_forearm = key();
+  EXPECT_NE(before, with_forearm);
+  // Without --package-path no mesh resolves: capsules everywhere.
+  EXPECT_NE(with_forearm, key(true, false));
+}
+
+TEST_F(MeshCacheKeyTest, MeshesDoNotEnterWithoutCollisionChecking) {
+  const std::string before = key(false);
+  std::ofstream(mesh("upper_arm.stl"), std::ios::app | std::ios::binary) << " ";
+  EXPECT_EQ(before, key(false));
+  EXPECT_EQ(before, key(false, false));
+}
+
 TEST(Sha256, KnownDigest) {
   EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }

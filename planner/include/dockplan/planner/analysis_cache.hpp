@@ -31,7 +31,9 @@ std::string file_sha256(const std::filesystem::path& path);
 
 /// Hash of everything an analysis result depends on: the bytes of every model file, the study in
 /// its canonical SI form (study_to_json), the options that change results (seed spacing,
-/// sweeps) and the algorithm's version. Thread count and progress do not enter.
+/// sweeps) and the algorithm's version; with collision checking also every collision mesh, the
+/// file package_paths resolve it to and its bytes (or that it was not found). Thread count and
+/// progress do not enter.
 std::string analysis_cache_key(const ModelFiles& model, const Study& study, const AnalysisOptions& options);
 
 /// Checks that analysis (read from analysis.json) was computed for these model files: its URDF
