@@ -29,6 +29,16 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 // A neighbour's pose this close (solver::joint_distance) to a pose a path already has is on
 // that branch: seeding from it again would only find the same pose.
 constexpr double kSameBranchRad = 0.15;
+// A redundant arm's docking poses of one path form continuous families (its self-motion), so
+// "every pose" is no finite set: each path keeps a bounded representative set instead (at most
+// kRepresentatives poses, pairwise at least kRepresentativeSpacingRad apart), the first found in
+// the search's fixed order. Every representative is a verified docking pose, so the metric over
+// them is a lower bound of the metric over the families (docs/design.md "Redundant arms").
+constexpr int kRepresentatives = 6;
+constexpr double kRepresentativeSpacingRad = 0.5;
+// Ipopt runs a redundant arm's seeding path gets, and only when no LM seed gave a pose there: where
+// LM found one, Ipopt adds only more points of the same families.
+constexpr int kRedundantConstrainedAttempts = 2;
 
 // Poses found so far for one path, each stamped with when it was found, and when the path last
 // took seeds from its neighbours (stamps count up over one direction's continuation).
@@ -57,7 +67,10 @@ class Analyzer {
       : chain_(checked(chain, study)),
         study_(study),
         options_(options),
-        solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study, options)),
+        redundant_(chain.dof() + 1 > (study.mode == solver::OrientationMode::kFull ? 6 : 5)),
+        solver_(chain, study.collision_checking ? clearance : nullptr, solver_options(chain, study, options, 0)),
+        constrained_solver_(chain, study.collision_checking ? clearance : nullptr,
+                            solver_options(chain, study, options, kRedundantConstrainedAttempts)),
         p_DR_(study_reference_point(study, chain)),
         origin_(chain.joint(0).X_PJ.translation()),
         reach_(solver::reach_upper_bound(chain)),
@@ -89,7 +102,7 @@ class Analyzer {
     internal::parallel_for(static_cast<int>(coarse.size()), options_.threads, [&](int index) {
       const auto [d, k] = coarse[static_cast<std::size_t>(index)];
       PathState& state = work_[static_cast<std::size_t>(d)].paths[static_cast<std::size_t>(k)];
-      for (auto& pose : solver_.solve_all(path(static_cast<std::size_t>(d), k)).poses) add(state, pose, 0);
+      for (auto& pose : seed_poses(path(static_cast<std::size_t>(d), k))) add(state, pose, 0);
       const int finished = ++done;
       if (finished % std::max(1, static_cast<int>(coarse.size()) / 10) == 0) {
         report("multi-start seeds: " + std::to_string(finished) + "/" + std::to_string(coarse.size()) + " paths");
@@ -115,14 +128,16 @@ class Analyzer {
                     "continuation solves per sweep {}",
                     ++directions_done, work_.size(), out.direction.heading_deg, out.direction.pitch_deg,
                     out.feasible.count, out.guaranteed.count, solves.c_str());
+      if (solver_.docks_in_plane_only()) line += in_plane_note(static_cast<std::size_t>(d));
       report(line);
     });
     return analysis;
   }
 
  private:
+  // constrained_attempts applies to redundant arms only (see kRedundantConstrainedAttempts).
   static solver::DockingPoseOptions solver_options(const solver::KinematicChain& chain, const Study& study,
-                                                   const AnalysisOptions& analysis) {
+                                                   const AnalysisOptions& analysis, int constrained_attempts) {
     solver::DockingPoseOptions options;
     options.seeds = analysis.search.multistart_seeds;
     options.mode = study.mode;
@@ -132,8 +147,15 @@ class Analyzer {
     // the multi-start LM finds; a constrained re-solve of a pose outside the limits or in
     // collision cannot move it. Ipopt only pays where the solution set is a continuum.
     const int equations = study.mode == solver::OrientationMode::kFull ? 6 : 5;
-    if (chain.dof() + 1 <= equations) options.constrained_attempts = 0;
+    options.constrained_attempts = chain.dof() + 1 <= equations ? 0 : constrained_attempts;
     return options;
+  }
+
+  // Multi-start poses of one seeding path; a redundant arm's path gets Ipopt only when LM found none.
+  std::vector<DockingPose> seed_poses(const solver::ApproachPath& p) const {
+    std::vector<DockingPose> poses = solver_.solve_all(p).poses;
+    if (redundant_ && poses.empty()) poses = constrained_solver_.solve_all(p).poses;
+    return poses;
   }
 
   void prepare(std::size_t d) {
@@ -146,7 +168,9 @@ class Analyzer {
     for (int k = 0; k < n * n; ++k) {
       const Eigen::Vector3d r = origin_ - path(d, k).p_DP();
       const double off_line = (r - r.dot(w.direction.d()) * w.direction.d()).norm();
-      w.in_reach[static_cast<std::size_t>(k)] = off_line <= reach_ + 1e-9;
+      // reach_check() also turns away the paths a planar arm cannot dock in axis mode.
+      w.in_reach[static_cast<std::size_t>(k)] =
+          off_line <= reach_ + 1e-9 && solver_.reach_check(path(d, k)) == solver::NoPoseReason::kNone;
     }
   }
 
@@ -155,10 +179,27 @@ class Analyzer {
     return solver::ApproachPath(work_[d].direction, study_.grid.offset(k / n), study_.grid.offset(k % n), p_DR_);
   }
 
+  // What limits a planar arm, said where the user sees the feasible count.
+  std::string in_plane_note(std::size_t d) const {
+    const int n = study_.grid.n;
+    int in_plane = 0;
+    for (int k = 0; k < n * n; ++k) in_plane += solver_.plane_distance(path(d, k)) <= solver_.options().tolerance;
+    return fmt::format(
+        "; this arm keeps its TCP and gripper axis in one plane that only the {} joint turns: "
+        "it docks only paths in such a plane, {} of the {} grid paths",
+        chain_.joint(solver_.turning_joint()).name, in_plane, n * n);
+  }
+
   // Adds pose unless the path has it already; true when it was new.
   bool add(PathState& state, const DockingPose& pose, long stamp) const {
     for (const auto& known : state.poses) {
       if (solver_.same_pose(known.q, pose.q)) return false;
+    }
+    if (redundant_) {
+      if (static_cast<int>(state.poses.size()) >= kRepresentatives) return false;
+      for (const auto& known : state.poses) {
+        if (solver::joint_distance(chain_, known.q, pose.q) < kRepresentativeSpacingRad) return false;
+      }
     }
     state.poses.push_back(pose);
     state.stamp.push_back(stamp);
@@ -202,6 +243,11 @@ class Analyzer {
     const int i = k / n, j = k % n;
     const PathState& own = w.paths[static_cast<std::size_t>(k)];
     seeds->clear();
+    // A full representative set takes no more seeds; a redundant arm's seeds nearer than the
+    // representative spacing to a pose the path has would only be dropped.
+    const int room = redundant_ ? kRepresentatives - static_cast<int>(own.poses.size()) : 1 << 30;
+    if (room <= 0) return;
+    const double same_branch = redundant_ ? kRepresentativeSpacingRad : kSameBranchRad;
     for (const auto& [di, dj] : kOrder) {
       const int a = i + di, b = j + dj;
       if (a < 0 || b < 0 || a >= n || b >= n) continue;
@@ -209,10 +255,11 @@ class Analyzer {
       for (std::size_t p = 0; p < other.poses.size(); ++p) {
         if (other.stamp[p] <= own.looked) continue;
         const JointVector& q = other.poses[p].q;
-        auto near = [&](const JointVector& x) { return solver::joint_distance(chain_, x, q) < kSameBranchRad; };
+        auto near = [&](const JointVector& x) { return solver::joint_distance(chain_, x, q) < same_branch; };
         if (std::any_of(own.poses.begin(), own.poses.end(), [&](const DockingPose& x) { return near(x.q); })) continue;
         if (std::any_of(seeds->begin(), seeds->end(), near)) continue;
         seeds->push_back(q);
+        if (static_cast<int>(seeds->size()) >= room) return;
       }
     }
   }
@@ -251,7 +298,9 @@ class Analyzer {
   const solver::KinematicChain& chain_;
   const Study& study_;
   const AnalysisOptions& options_;
+  bool redundant_;  // more unknowns (q, s) than docking conditions: poses form families
   solver::DockingPoseSolver solver_;
+  solver::DockingPoseSolver constrained_solver_;  // redundant arms' Ipopt fallback at seeding paths
   Eigen::Vector3d p_DR_;
   Eigen::Vector3d origin_;
   double reach_;
