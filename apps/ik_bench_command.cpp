@@ -37,6 +37,7 @@ struct BenchArgs {
   bool json = false;
   bool grid = false;
   int grid_stride = 1;
+  std::string mode = "full";
 };
 
 // The per-path grid comparison: heading 180°, pitch 0°, full mode, no clearance, a 0.1 m grid
@@ -183,6 +184,7 @@ int run_bench(const BenchArgs& args) {
   // options it needs; construction is outside the timed region.
   const auto solver_for = [&](const Target& t) {
     solver::DockingPoseOptions options;
+    options.mode = args.mode == "axis" ? solver::OrientationMode::kAxis : solver::OrientationMode::kFull;
     options.roll_rad = t.roll_rad;
     options.seeds = 64;
     return solver::DockingPoseSolver(chain, nullptr, options);
@@ -228,6 +230,7 @@ int run_bench(const BenchArgs& args) {
       {"skipped_vertical", skipped},
       {"seed", args.seed},
       {"collision_checking", false},
+      {"mode", args.mode},
       {"fast", {{"cold", series_json(fast_cold, n)}, {"warm", series_json(fast_warm, n)}}},
       {"constrained", {{"cold", series_json(ipopt_cold, n)}, {"warm", series_json(ipopt_warm, n)}}},
       {"pipeline", {{"cold", series_json(pipe_cold, n)}, {"warm", series_json(pipe_warm, n)}}},
@@ -245,8 +248,8 @@ int run_bench(const BenchArgs& args) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("ik-bench: %s, %zu targets (%d within 5 deg of vertical skipped), seed %u, one thread\n",
-              chain.model_name().c_str(), n, skipped, args.seed);
+  std::printf("ik-bench: %s, %zu targets (%d within 5 deg of vertical skipped), seed %u, mode %s, one thread\n",
+              chain.model_name().c_str(), n, skipped, args.seed, args.mode.c_str());
   std::printf("  %-28s %9s %12s %12s\n", "solver / start", "success", "median [us]", "p99 [us]");
   const auto row = [n](const char* name, const Series& s) {
     std::printf("  %-28s %8.2f%% %12.1f %12.1f\n", name, 100.0 * s.rate(n), percentile(s.micros, 50),
@@ -283,6 +286,11 @@ Command add_ik_bench_command(CLI::App& app) {
   sub->add_option("--grid-stride", args->grid_stride,
                   "With --grid: every K-th path of the grid in u and v (K = 2: a 0.2 m sample)")
       ->check(CLI::Range(1, 12))
+      ->capture_default_str();
+  sub->add_option("--mode", args->mode,
+                  "Orientation mode of the targets: full (3 rotations) or axis (roll free; arms with "
+                  "fewer than 5 joints); KDL always solves the full 6-D pose")
+      ->check(CLI::IsMember({"full", "axis"}))
       ->capture_default_str();
   sub->add_flag("--json", args->json, "Print JSON");
   return {sub, [args] { return run_bench(*args); }};

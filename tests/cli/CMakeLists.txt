@@ -162,5 +162,15 @@ dockplan_cli_test(motion_industrial_6dof ARGS motion --model ${models}/industria
   --from 0 0 0 0 0 0 --to 30 -20 40 10 -30 60 PASS "limits: ok")
 dockplan_cli_test(motion_redundant_7dof ARGS motion --model ${models}/redundant_7dof.urdf
   --from 0 0 0 0 0 0 0 --to 30 -20 40 10 -30 60 15 PASS "limits: ok")
+# The yaw-pitch-pitch-roll arm in axis mode: it docks paths in its own plane and says so of others.
+dockplan_cli_test(model_ypr_4dof ARGS model ${models}/ypr_4dof.urdf PASS "chain ds_body -> tcp")
+dockplan_cli_test(ik_ypr_4dof_in_plane ARGS ik --model ${models}/ypr_4dof.urdf --mode axis
+  --heading 210 --pitch 15 --offset 0 0.2 PASS "[12] docking poses?:")
+dockplan_cli_exit(ik_ypr_4dof_out_of_plane CODE 3 ARGS ik --model ${models}/ypr_4dof.urdf --mode axis
+  --heading 180 --pitch 0 --offset 0.1 0 PASS "out of the arm's plane: .* this path is 0.100 m from the nearest")
+dockplan_cli_test(ik_bench_ypr_4dof ARGS ik-bench --model ${models}/ypr_4dof.urdf --mode axis --samples 100 --json
+  PASS "\"success_rate_cold\": 1\\.0")
+dockplan_cli_test(motion_ypr_4dof ARGS motion --model ${models}/ypr_4dof.urdf
+  --from 0 0 0 0 --to 30 -20 40 120 PASS "limits: ok")
 dockplan_cli_test(motion_rail_6dof ARGS motion --model ${models}/rail_6dof.urdf
   --from 0 0 0 0 0 0 --to 0.3 -20 40 10 -30 270 PASS "limits: ok")
