@@ -15,6 +15,7 @@
 
 #include "dockplan/planner/analysis_files.hpp"
 #include "dockplan/solver/ik/docking_pose.hpp"
+#include "dockplan/solver/kinematics/joint_distance.hpp"
 
 namespace dockplan::planner {
 namespace {
@@ -112,6 +113,38 @@ TEST(DockabilityAnalysis, ResultsAreConsistent) {
     for (const AnalyzedPose& pose : d.poses) {
       EXPECT_GT(pose.manipulability, 0.0);
       EXPECT_LE(std::abs(pose.s_m), 5.0);
+    }
+  }
+}
+
+TEST(DockabilityAnalysis, RedundantArmKeepsABoundedSetOfVerifiedPosesPerPath) {
+  // industrial_6dof in full mode: 7 unknowns, 6 conditions, so every feasible path has families.
+  const auto arm = solver::KinematicChain::FromUrdfFile(DOCKPLAN_SOURCE_DIR "/models/industrial_6dof.urdf");
+  const Study study = parse_study(R"(
+name: redundant
+directions: {heading_deg: [180], pitch_deg: [0]}
+grid: {extent_m: 0.6, step_m: 0.1}
+d_th_m: 0.25
+v_th_mps: 0.15
+)",
+                                  "redundant.yaml");
+  const Analysis a = analyze(arm, nullptr, study);
+  const DirectionAnalysis& d = a.directions[0];
+  const solver::DockingPoseSolver solver(arm, nullptr, {});
+  const auto direction = solver::ApproachDirection::FromDegrees(180, 0);
+  const Eigen::Vector3d p_DR = arm.X_R_fixed("base_link").translation();
+  EXPECT_GT(d.feasible.count, 0);
+  const int n = study.grid.n;
+  for (int k = 0; k < n * n; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    EXPECT_LE(d.pose_count[ku], 6);
+    for (int p = d.first_pose[ku]; p < d.first_pose[ku + 1]; ++p) {
+      const AnalyzedPose& pose = d.poses[static_cast<std::size_t>(p)];
+      const solver::ApproachPath path(direction, study.grid.offset(pose.i), study.grid.offset(pose.j), p_DR);
+      EXPECT_TRUE(solver.verify(path, pose.q, nullptr)) << "path " << k << " pose " << p;
+      for (int o = d.first_pose[ku]; o < p; ++o) {
+        EXPECT_GE(solver::joint_distance(arm, d.poses[static_cast<std::size_t>(o)].q, pose.q), 0.5);
+      }
     }
   }
 }
