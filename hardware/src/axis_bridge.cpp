@@ -89,7 +89,7 @@ struct ArmBridge::Endpoints {
 
   Endpoints(transport::Participant& p, BridgeCore& core)
       : states(p, transport::topics::kJointStates, transport::qos::kState),
-        setpoints(p, transport::topics::kJointSetpoint, transport::qos::kStream,
+        setpoints(p, transport::topics::kJointSetpoint, transport::qos::kStreamReader,
                   [&core](msg::JointSetpoint& s, const eprosima::fastdds::dds::SampleInfo&) {
                     core.offer({std::move(s.names()), std::move(s.position()), std::move(s.velocity()),
                                 std::move(s.acceleration())});
