@@ -83,7 +83,7 @@ run_asan() {
   LSAN_OPTIONS="suppressions=$supp/lsan.supp print_suppressions=0" \
   UBSAN_OPTIONS="suppressions=$supp/ubsan.supp print_stacktrace=1 halt_on_error=1" \
     sanitizer_run address,undefined build-asan '^(concurrency|motion|solver|unit|planner)$' \
-    concurrency_test motion_test solver_ik_test solver_kinematics_test clearance_test \
+    concurrency_test motion_test solver_ik_test solver_planar_arm_test solver_kinematics_test clearance_test \
     planner_unit_test docking_unit_test plan_lookup_test fuzz_targets \
     -- -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DDOCKPLAN_BUILD_FUZZ=ON
 }
