@@ -145,9 +145,12 @@ TEST(IpoptConcurrency, ConcurrentIkAnalysesAndMotionSolvesGiveTheSerialAnswers) 
   const std::string motion = motion_answers();
 
   const testing::MumpsCalls after_motion = testing::mumps_calls();
-  // Each kind of work really runs Ipopt (else this test would show nothing about it).
+  // IK and motion really run Ipopt (else this test would show nothing about it). The axis-mode
+  // analysis of the 5-joint arm has more unknowns than docking conditions, so it calls Ipopt only
+  // at seeding paths where LM found no pose, which may be none: it runs beside the Ipopt users as
+  // the analysis threads, caches and continuation solves it brings.
   ASSERT_GT(after_ik.calls, before.calls);
-  ASSERT_GT(after_analysis.calls, after_ik.calls);
+  ASSERT_GE(after_analysis.calls, after_ik.calls);
   ASSERT_GT(after_motion.calls, after_analysis.calls);
   ASSERT_NE(ik.find_first_of("0123456789"), std::string::npos);
 
