@@ -13,6 +13,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -159,9 +161,26 @@ dds::DomainParticipantQos ProfileParticipantQos(const ParticipantOptions& option
   return qos;
 }
 
+namespace {
+
+// Fast DDS logs to stdout by default, where a warning at shutdown (security plugins have some)
+// would land inside a command's --json output. Every kind goes to stderr instead, once per process.
+void log_fast_dds_to_stderr() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    auto consumer = std::make_unique<dds::StdoutErrConsumer>();
+    consumer->stderr_threshold(dds::Log::Kind::Info);
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::move(consumer));
+  });
+}
+
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& options, const std::string& name)
     : domain_id_(options.domain_id) {
   Validate(options);
+  log_fast_dds_to_stderr();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
   if (options.profile_file.empty()) {
