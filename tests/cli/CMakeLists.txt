@@ -174,3 +174,8 @@ dockplan_cli_test(motion_ypr_4dof ARGS motion --model ${models}/ypr_4dof.urdf
   --from 0 0 0 0 --to 30 -20 40 120 PASS "limits: ok")
 dockplan_cli_test(motion_rail_6dof ARGS motion --model ${models}/rail_6dof.urdf
   --from 0 0 0 0 0 0 --to 0.3 -20 40 10 -30 270 PASS "limits: ok")
+
+# Load mode refuses a SCHED_FIFO priority out of range before it creates any participant.
+dockplan_cli_exit(plan_bench_monitor_priority_out_of_range CODE 1
+  ARGS plan-bench --clients 1 --seconds 1 --monitor-priority 120 --domain 150
+  PASS "--monitor-priority = 120: must be in \\[0, 99\\]")
