@@ -2,8 +2,9 @@
 # Installs the Debian 12 packages dockplan builds and tests with. Idempotent: when every package is
 # already installed it touches nothing (no apt-get at all). Run as root (or with sudo available).
 # cyclonedds-dev and cyclonedds-tools (idlc) are for the tests only: the interoperability test
-# builds a client against Eclipse Cyclone DDS (tests/interop). clang builds the libFuzzer targets
-# (scripts/fuzz.sh).
+# builds a client against Eclipse Cyclone DDS (tests/interop). clang builds the libFuzzer targets and
+# the ASan+UBSan units; libclang-rt-14-dev holds their runtimes (clang only recommends it, and
+# recommends are not installed).
 set -euo pipefail
 
 PACKAGES=(
@@ -14,7 +15,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libtbb-dev libfmt-dev libboost-dev
   libopenmpi-dev openmpi-bin
-  clang
+  clang libclang-rt-14-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev librapidcheck-dev
   iproute2 util-linux
 )
