@@ -81,8 +81,13 @@ sign() {  # sign FILE.xml FILE.p7s: S/MIME signed by the permissions CA, as Fast
 
 # --- governance: who may join, what is protected ---------------------------------------------
 # Unauthenticated participants are refused; discovery and liveliness are encrypted; every
-# dockplan topic is access-controlled, and its data (setpoints, commands, states, plans, status)
-# encrypted with its submessages signed.
+# dockplan topic is access-controlled and its data encrypted. The submessages (sequence numbers,
+# heartbeats, acknowledgements) of setpoints, commands, states and status are signed as well; those
+# of the plan service are not: each signature is one more AES-GCM operation per message and per
+# receiver, and on Debian 12's OpenSSL 3.0 every such operation looks its cipher up under a global
+# lock, which made a secured plan round trip cost 3 times a plain one under load. An unsigned
+# submessage can be forged by a participant inside the domain to delay a plan reply (a false
+# heartbeat or gap), not to change it: the reply itself stays encrypted and authenticated.
 cat >"$out/enclaves/governance.xml" <<'EOF'
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -96,6 +101,15 @@ cat >"$out/enclaves/governance.xml" <<'EOF'
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
+        <topic_rule>
+          <topic_expression>r[qr]/dockplan/plan*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
         <topic_rule>
           <topic_expression>*</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>

@@ -270,6 +270,7 @@ void AddSecurity(const EnclaveFiles& files, eprosima::fastdds::dds::DomainPartic
   set(access + "governance", "file://" + files.governance);
   set(access + "permissions", "file://" + files.permissions);
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  set(std::string(kSessionKeyBlocksProperty), std::string(kSessionKeyBlocks));
 }
 
 }  // namespace dockplan::transport

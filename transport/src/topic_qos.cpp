@@ -1,9 +1,12 @@
 #include "dockplan/transport/topic_qos.hpp"
 
 #include <cmath>
+#include <string>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "dockplan/transport/participant_security.hpp"
 
 namespace dockplan::transport {
 namespace dds = eprosima::fastdds::dds;
@@ -33,6 +36,8 @@ void apply(const TopicQos& topic_qos, Qos& qos) {
     qos.liveliness().announcement_period = duration(topic_qos.liveliness_lease_s / 3.0);
   }
   qos.data_sharing().off();
+  // Read only when DDS-Security is on; see kSessionKeyBlocks.
+  qos.properties().properties().emplace_back(std::string(kSessionKeyBlocksProperty), std::string(kSessionKeyBlocks));
 }
 
 }  // namespace

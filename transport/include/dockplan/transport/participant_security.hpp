@@ -41,4 +41,12 @@ EnclaveFiles CheckEnclave(const std::string& dir);
 /// Turns on the builtin security plugins with these files (participant properties `dds.sec.*`).
 void AddSecurity(const EnclaveFiles& files, eprosima::fastdds::dds::DomainParticipantQos* qos);
 
+/// AES blocks (16 bytes) one session key encrypts before the crypto plugin derives the next one,
+/// as the participant and endpoint property Fast DDS reads. Its default, 32 blocks, derived a key
+/// (an HMAC-SHA256, slow under OpenSSL 3.0's locks) for nearly every sample of a service's size:
+/// nearly a quarter of a secured service's CPU. 2^20 blocks (16 MiB per key) is far inside
+/// AES-GCM's limits; DataWriterQos and DataReaderQos carry it too (topic_qos.cpp).
+inline constexpr std::string_view kSessionKeyBlocksProperty = "dds.sec.crypto.maxblockspersession";
+inline constexpr std::string_view kSessionKeyBlocks = "1048576";
+
 }  // namespace dockplan::transport

@@ -19,8 +19,8 @@
 // related_sample_identity, i.e. not Fast DDS or rmw_fastrtps), the reply is held until our writer
 // has matched that reader (found by the requester's participant, the GUID prefix of its request
 // writer), and then the reply writer for such clients sends a heartbeat of its own
-// (assert_liveliness() on a MANUAL_BY_TOPIC writer, qos::kServiceReply) before it writes the reply. That heartbeat's last
-// sequence number is below the reply's, and it is sent after the client discovered the writer (a
+// (assert_liveliness() on a MANUAL_BY_TOPIC writer, qos::kServiceReply) before it writes the
+// reply. That heartbeat's last sequence number is below the reply's, and it is sent after the client discovered the writer (a
 // client sends only once both its endpoints are matched), so the client starts its live data
 // before the reply. Heartbeat and reply leave on one socket in that order. Later replies to the
 // same reader need nothing: once a client has processed a heartbeat, it is in sync.
