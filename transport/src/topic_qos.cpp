@@ -47,18 +47,15 @@ dds::DataWriterQos WriterQos(const TopicQos& topic_qos) {
   apply(topic_qos, qos);
   // Replies go out at once, from the thread that wrote them (no extra hop on the latency path).
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
-  if (topic_qos.reliable) {
-    qos.reliable_writer_qos().disable_heartbeat_piggyback = !topic_qos.piggyback_heartbeats;
-    if (topic_qos.heartbeat_period_s > 0.0) {
-      qos.reliable_writer_qos().times.heartbeatPeriod = duration(topic_qos.heartbeat_period_s);
-    }
-  }
   return qos;
 }
 
 dds::DataReaderQos ReaderQos(const TopicQos& topic_qos) {
   dds::DataReaderQos qos;
   apply(topic_qos, qos);
+  if (topic_qos.heartbeat_response_delay_s > 0.0) {
+    qos.reliable_reader_qos().times.heartbeatResponseDelay = duration(topic_qos.heartbeat_response_delay_s);
+  }
   return qos;
 }
 

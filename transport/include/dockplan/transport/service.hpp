@@ -18,9 +18,9 @@
 // root: before the first reply to a reader that did not identify itself (no
 // related_sample_identity, i.e. not Fast DDS or rmw_fastrtps), the reply is held until our writer
 // has matched that reader (found by the requester's participant, the GUID prefix of its request
-// writer), and then the reply writer for such clients sends a heartbeat of its own
-// (assert_liveliness() on a MANUAL_BY_TOPIC writer, qos::kServiceReply) before it writes the
-// reply. That heartbeat's last sequence number is below the reply's, and it is sent after the client discovered the writer (a
+// writer), and then the reply writer sends a heartbeat of its own (assert_liveliness() on a
+// MANUAL_BY_TOPIC writer, qos::kServiceReply) before it writes the reply. That heartbeat's last
+// sequence number is below the reply's, and it is sent after the client discovered the writer (a
 // client sends only once both its endpoints are matched), so the client starts its live data
 // before the reply. Heartbeat and reply leave on one socket in that order. Later replies to the
 // same reader need nothing: once a client has processed a heartbeat, it is in sync.
@@ -98,10 +98,8 @@ class ServiceServer {
   ServiceServer(Participant& participant, DeferringHandler handler, const ServiceServerOptions& options = {})
       : options_(options),
         handler_(std::move(handler)),
-        replies_(participant, Service::kReplyTopic, qos::kService,
-                 [this](const Guid& reader) { flush_held(reader, false); }),
-        foreign_replies_(participant, Service::kReplyTopic, qos::kServiceReply,
-                         [this](const Guid& reader) { flush_held(reader, true); }),
+        replies_(participant, Service::kReplyTopic, qos::kServiceReply,
+                 [this](const Guid& reader) { flush_held(reader); }),
         requests_(participant, Service::kRequestTopic, qos::kService,
                   [this](Request& request, const eprosima::fastdds::dds::SampleInfo& info) {
                     answer(request, info);
@@ -166,9 +164,8 @@ class ServiceServer {
       drop_expired();
       // Another vendor's client names no reader: its reply reader is the one of the requester's
       // participant. Until our writer has matched it, a reply would not reach it at all.
-      const MatchedPeers& matched = identified ? replies_.matched() : foreign_replies_.matched();
-      if (!identified) reader = matched.of_participant(to.requester_writer.guidPrefix);
-      if (reader == GUID_t::unknown() || !matched.contains(reader)) {
+      if (!identified) reader = replies_.matched().of_participant(to.requester_writer.guidPrefix);
+      if (reader == GUID_t::unknown() || !replies_.matched().contains(reader)) {
         held_.push_back({reader, to.requester_writer.guidPrefix, reply, to.params, !identified,
                          std::chrono::steady_clock::now() + wait()});
         return;
@@ -177,25 +174,21 @@ class ServiceServer {
     write(reader, reply, to.params, !identified);
   }
 
-  // Writes one reply to a matched reader. Replies to a reader that did not identify itself go
-  // through the foreign writer, the first one after a heartbeat (see the top of this file).
+  // Writes one reply to a matched reader; the first one to a reader that did not identify itself
+  // goes after a heartbeat (see the top of this file).
   void write(const Guid& reader, const Reply& reply, eprosima::fastrtps::rtps::WriteParams params,
              bool foreign) {
-    if (!foreign) {
-      if (!replies_.write(reply, params)) ++failed_writes_;
-      return;
-    }
     std::lock_guard lock(write_mutex_);  // the heartbeat and the reply, in this order
-    if (std::find(synced_.begin(), synced_.end(), reader) == synced_.end()) {
+    if (foreign && std::find(synced_.begin(), synced_.end(), reader) == synced_.end()) {
       // Readers that went away are forgotten here, so the list stays as long as the matched set.
-      std::erase_if(synced_, [&](const Guid& g) { return !foreign_replies_.matched().contains(g); });
-      if (foreign_replies_.get()->assert_liveliness() == ReturnCode_t::RETCODE_OK) {
+      std::erase_if(synced_, [&](const Guid& g) { return !replies_.matched().contains(g); });
+      if (replies_.get()->assert_liveliness() == ReturnCode_t::RETCODE_OK) {
         synced_.push_back(reader);
       } else {
         ++failed_heartbeats_;
       }
     }
-    if (!foreign_replies_.write(reply, params)) ++failed_writes_;
+    if (!replies_.write(reply, params)) ++failed_writes_;
   }
 
   std::chrono::steady_clock::duration wait() const {
@@ -211,17 +204,16 @@ class ServiceServer {
     held_.erase(expired, held_.end());
   }
 
-  // Called when a reader matches a reply writer: send it the replies held for it that this writer
-  // sends (named by GUID, or by participant for another vendor's client).
-  void flush_held(const Guid& reader, bool foreign_writer) {
+  // Called when a reader matches the reply writer: send it the replies held for it (named by
+  // GUID, or by participant for another vendor's client).
+  void flush_held(const Guid& reader) {
     std::vector<Held> ready;
     {
       std::lock_guard lock(held_mutex_);
       drop_expired();
       for (auto it = held_.begin(); it != held_.end();) {
-        const bool for_it = it->foreign == foreign_writer &&
-                            (it->reader == reader ||
-                             (it->reader == Guid::unknown() && it->participant == reader.guidPrefix));
+        const bool for_it = it->reader == reader ||
+                            (it->reader == Guid::unknown() && it->participant == reader.guidPrefix);
         if (for_it) {
           ready.push_back(std::move(*it));
           it = held_.erase(it);
@@ -254,13 +246,7 @@ class ServiceServer {
   std::atomic<std::uint64_t> deferred_{0};
   std::atomic<std::uint64_t> unmatched_{0};
   std::atomic<std::uint64_t> failed_writes_{0};
-  // Two writers of the reply topic, matched by every reply reader. Replies to clients that name
-  // their reply reader (Fast DDS, rmw_fastrtps) go through replies_ (AUTOMATIC liveliness);
-  // replies to other vendors' clients through foreign_replies_, whose MANUAL_BY_TOPIC liveliness
-  // lets it send a heartbeat on demand. On one MANUAL_BY_TOPIC writer, every reply asserted its
-  // liveliness, which restarts a Fast DDS timer and wakes its event thread, twice per reply.
-  Writer<typename Service::ReplyType> replies_;          // before requests_: answer() uses them
-  Writer<typename Service::ReplyType> foreign_replies_;
+  Writer<typename Service::ReplyType> replies_;    // before requests_: answer() uses it
   Reader<typename Service::RequestType> requests_;  // destroyed first: no answer() after it
 };
 
@@ -286,7 +272,7 @@ class ReplyRouter {
   using Reply = typename Service::ReplyType::type;
 
   explicit ReplyRouter(Participant& participant)
-      : reader_(participant, Service::kReplyTopic, qos::kService,
+      : reader_(participant, Service::kReplyTopic, qos::kServiceReply,
                 [this](Reply& reply, const eprosima::fastdds::dds::SampleInfo&) { route(reply); }) {}
 
   /// Throws TransportError when another client of this participant has the id.

@@ -36,15 +36,10 @@ struct TopicQos {
   /// Liveliness MANUAL_BY_TOPIC instead of AUTOMATIC (with liveliness_lease_s > 0): the writer's
   /// assert_liveliness() then sends a heartbeat to every matched reader at once [false].
   bool manual_liveliness = false;
-  /// Reliable writers: Fast DDS piggybacks a HEARTBEAT on every sample once the history is full,
-  /// which a KEEP_LAST history always is after `depth` samples, and every reader answers with an
-  /// ACKNACK; false sends heartbeats only every heartbeat_period_s while samples are unacknowledged
-  /// [true].
-  bool piggyback_heartbeats = true;
-  /// Reliable writers: the period of heartbeats while samples are unacknowledged, which is how
-  /// long a lost sample waits to be repaired without piggybacked heartbeats, s; 0 = Fast DDS's
-  /// 3 s [0].
-  double heartbeat_period_s = 0.0;
+  /// Reliable readers: how long a reader waits after a HEARTBEAT before it answers with an
+  /// ACKNACK, s; 0 = Fast DDS's 5 ms [0]. A KEEP_LAST writer's history is full after `depth`
+  /// samples, and from then on Fast DDS piggybacks a HEARTBEAT on every sample it writes.
+  double heartbeat_response_delay_s = 0.0;
 };
 
 namespace qos {
@@ -62,25 +57,22 @@ inline constexpr TopicQos kStreamReader{.reliable = false, .transient_local = fa
 inline constexpr TopicQos kState{.reliable = false, .transient_local = false, .depth = 1,
                                  .deadline_s = 0.0, .liveliness_lease_s = 0.0};
 /// rq/…Request, rr/…Reply: every request and reply arrives once; none is replayed to a late
-/// joiner (a restarted service must not answer old requests). Heartbeats every 20 ms instead of
-/// one with every sample: with a heartbeat on every sample each reader acknowledged every few
-/// samples, and the acknowledgements and their timers were a third of a plan round trip's CPU
-/// under load. The depth keeps a sample until the next heartbeat can ask for it again at the
-/// rates a service sees (10 000 replies/s × 20 ms = 200 < 256).
-inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .depth = 256,
+/// joiner (a restarted service must not answer old requests). Each writer's heartbeats come with
+/// every sample; a reader answers them at most every 50 ms instead of every 5 ms: under load each
+/// of 16 clients' request writers was acknowledged 200 times a second, every acknowledgement a
+/// message, a wake-up and timer work on both sides. A lost sample is asked for again within
+/// 50 ms of the heartbeat that shows it missing.
+inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .depth = 10,
                                    .deadline_s = 0.0, .liveliness_lease_s = 0.0,
-                                   .piggyback_heartbeats = false, .heartbeat_period_s = 0.02};
-/// rr/…Reply as the service writes it to other vendors' clients: kService, and liveliness
-/// MANUAL_BY_TOPIC so that assert_liveliness() sends a heartbeat on demand (ServiceServer's first
-/// reply to such a client needs one, see service.hpp). Readers requesting AUTOMATIC (the default of
+                                   .heartbeat_response_delay_s = 0.05};
+/// rr/…Reply as the service writes it: kService, and liveliness MANUAL_BY_TOPIC so that
+/// assert_liveliness() sends a heartbeat on demand (ServiceServer's first reply to another
+/// vendor's client needs one, see service.hpp). Readers requesting AUTOMATIC (the default of
 /// every vendor and of ROS 2) match it; the lease only sets how long a reader counts the writer
 /// alive without a reply (every write asserts it): a day, as nothing reads service liveliness.
-/// Replies to Fast DDS clients go through a kService writer: an assertion restarts a Fast DDS
-/// timer, waking its event thread, at every write.
-inline constexpr TopicQos kServiceReply{.reliable = true, .transient_local = false, .depth = 256,
+inline constexpr TopicQos kServiceReply{.reliable = true, .transient_local = false, .depth = 10,
                                         .deadline_s = 0.0, .liveliness_lease_s = 86400.0,
-                                        .manual_liveliness = true, .piggyback_heartbeats = false,
-                                        .heartbeat_period_s = 0.02};
+                                        .manual_liveliness = true, .heartbeat_response_delay_s = 0.05};
 /// rt/dockplan/docking_status: a late joiner gets the current status. Liveliness AUTOMATIC with
 /// a 2 s lease (Fast DDS asserts it every lease/3): a reader sees the planner not alive within
 /// 2 s of its process dying or being cut off, before the 3 s participant lease unmatches it.
