@@ -47,6 +47,9 @@ dds::DataWriterQos WriterQos(const TopicQos& topic_qos) {
   apply(topic_qos, qos);
   // Replies go out at once, from the thread that wrote them (no extra hop on the latency path).
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  if (topic_qos.heartbeat_period_s > 0.0) {
+    qos.reliable_writer_qos().times.heartbeatPeriod = duration(topic_qos.heartbeat_period_s);
+  }
   return qos;
 }
 

@@ -40,6 +40,11 @@ struct TopicQos {
   /// ACKNACK, s; 0 = Fast DDS's 5 ms [0]. A KEEP_LAST writer's history is full after `depth`
   /// samples, and from then on Fast DDS piggybacks a HEARTBEAT on every sample it writes.
   double heartbeat_response_delay_s = 0.0;
+  /// Reliable writers: the period of heartbeats while a sample is unacknowledged, s; 0 = Fast
+  /// DDS's 3 s [0]. A writer piggybacks a heartbeat on the samples it writes, so this is what
+  /// repairs the loss of a writer's last sample: a client's request, as it waits for the reply
+  /// before it asks again.
+  double heartbeat_period_s = 0.0;
 };
 
 namespace qos {
@@ -58,21 +63,23 @@ inline constexpr TopicQos kState{.reliable = false, .transient_local = false, .d
                                  .deadline_s = 0.0, .liveliness_lease_s = 0.0};
 /// rq/…Request, rr/…Reply: every request and reply arrives once; none is replayed to a late
 /// joiner (a restarted service must not answer old requests). Each writer's heartbeats come with
-/// every sample; a reader answers them at most every 50 ms instead of every 5 ms: under load each
+/// every sample; a reader answers them at most every 20 ms instead of every 5 ms: under load each
 /// of 16 clients' request writers was acknowledged 200 times a second, every acknowledgement a
 /// message, a wake-up and timer work on both sides. A lost sample is asked for again within
-/// 50 ms of the heartbeat that shows it missing.
-inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .depth = 10,
+/// 20 ms of the next sample, or of the next heartbeat (every 50 ms) when it was the last one; the
+/// depth keeps it that long at the rates a service sees (10 000 replies/s × 20 ms = 200 < 256;
+/// with 10, a reply lost under load was gone before it was asked for).
+inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .depth = 256,
                                    .deadline_s = 0.0, .liveliness_lease_s = 0.0,
-                                   .heartbeat_response_delay_s = 0.05};
+                                   .heartbeat_response_delay_s = 0.02, .heartbeat_period_s = 0.05};
 /// rr/…Reply as the service writes it: kService, and liveliness MANUAL_BY_TOPIC so that
 /// assert_liveliness() sends a heartbeat on demand (ServiceServer's first reply to another
 /// vendor's client needs one, see service.hpp). Readers requesting AUTOMATIC (the default of
 /// every vendor and of ROS 2) match it; the lease only sets how long a reader counts the writer
 /// alive without a reply (every write asserts it): a day, as nothing reads service liveliness.
-inline constexpr TopicQos kServiceReply{.reliable = true, .transient_local = false, .depth = 10,
+inline constexpr TopicQos kServiceReply{.reliable = true, .transient_local = false, .depth = 256,
                                         .deadline_s = 0.0, .liveliness_lease_s = 86400.0,
-                                        .manual_liveliness = true, .heartbeat_response_delay_s = 0.05};
+                                        .manual_liveliness = true, .heartbeat_response_delay_s = 0.02, .heartbeat_period_s = 0.05};
 /// rt/dockplan/docking_status: a late joiner gets the current status. Liveliness AUTOMATIC with
 /// a 2 s lease (Fast DDS asserts it every lease/3): a reader sees the planner not alive within
 /// 2 s of its process dying or being cut off, before the 3 s participant lease unmatches it.
