@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -39,6 +40,15 @@ bool keeps_tcp_axis(const KinematicChain& chain, const std::vector<Sample>& samp
 bool keeps_plane(const KinematicChain& chain, const Sample& s, int k, const Eigen::Vector3d& a) {
   return chain.joint(k).is_prismatic() ? std::abs(s.J.col(k).head<3>().dot(a)) < kZero
                                        : s.J.col(k).tail<3>().cross(a).norm() < kZero;
+}
+
+// v moved by whole turns into the joint's limits; nothing when no turn fits.
+std::optional<double> within_limits_by_turns(const Joint& joint, double v) {
+  if (joint.type == JointType::kContinuous || (v >= joint.limits.lower && v <= joint.limits.upper)) return v;
+  constexpr double kTurn = 2.0 * std::numbers::pi;
+  const double lowered = v - kTurn * std::ceil((v - joint.limits.upper) / kTurn);  // largest <= upper
+  if (lowered >= joint.limits.lower) return lowered;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -103,22 +113,36 @@ double ChainStructure::plane_distance(const ApproachPath& path) const {
   return std::abs(std::abs(r) - std::abs(offset_m));
 }
 
-void ChainStructure::align(const KinematicChain& chain, const ApproachPath& path, JointVector* q) const {
-  if (!planar) return;
+std::optional<Eigen::Vector3d> ChainStructure::path_plane_normal(const ApproachPath& path) const {
+  if (!planar) return std::nullopt;
   const Eigen::Vector3d c = axis.cross(path.direction().d());
-  if (c.norm() < kZero) return;
-  const Eigen::Vector3d normal = c.normalized();
+  if (c.norm() < kZero) return std::nullopt;
+  return c.normalized();
+}
+
+void ChainStructure::align(const KinematicChain& chain, const ApproachPath& path, JointVector* q) const {
+  const std::optional<Eigen::Vector3d> normal = path_plane_normal(path);
+  if (!normal) return;
   Jacobian J(6, chain.dof());
   TipPose<double> pose;
   chain.pose_and_jacobian(q->data(), &pose, &J);
   const Eigen::Vector3d a = J.col(plane_joint).tail<3>();
-  const double r = (path.p_DP() - axis_point).dot(normal);
+  const double r = (path.p_DP() - axis_point).dot(*normal);
   // The sign of a for which the plane (p - axis_point)·a = offset_m holds the path; either one
   // when the plane passes through the axis, and then the nearer turn.
+  const bool through_axis = std::abs(offset_m) < kZero;
   double sign = std::abs(r - offset_m) <= std::abs(r + offset_m) ? 1.0 : -1.0;
-  if (std::abs(offset_m) < kZero) sign = a.dot(normal) >= 0.0 ? 1.0 : -1.0;
-  const Eigen::Vector3d goal = sign * normal;
-  (*q)[turning_joint] += std::atan2(axis.dot(a.cross(goal)), a.dot(goal));
+  if (through_axis) sign = a.dot(*normal) >= 0.0 ? 1.0 : -1.0;
+  const auto turned = [&](double s) {
+    const Eigen::Vector3d goal = s * *normal;
+    return (*q)[turning_joint] + std::atan2(axis.dot(a.cross(goal)), a.dot(goal));
+  };
+  const Joint& joint = chain.joint(turning_joint);
+  std::optional<double> value = within_limits_by_turns(joint, turned(sign));
+  // The nearer plane's turn may fit the joint's limits by no whole turn where the other one does:
+  // a seed near a limit would otherwise start every solve from a pose it cannot have.
+  if (!value && through_axis) value = within_limits_by_turns(joint, turned(-sign));
+  (*q)[turning_joint] = value ? *value : turned(sign);
 }
 
 }  // namespace dockplan::solver::internal

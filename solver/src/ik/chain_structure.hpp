@@ -6,6 +6,7 @@
 // turns. A planar arm docks a path only when the path lies in one of those planes, and there the
 // docking conditions are rank-deficient.
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -35,8 +36,13 @@ struct ChainStructure {
   /// contains such a direction). NaN when not planar.
   double plane_distance(const ApproachPath& path) const;
 
+  /// Planar arm, path not parallel to the axis: the unit normal of the planes that can hold the
+  /// path (either sign). Nothing otherwise (every turn of the plane holds a direction along the axis).
+  std::optional<Eigen::Vector3d> path_plane_normal(const ApproachPath& path) const;
+
   /// Planar arm: turns the turning joint of q so that the arm's plane is the one nearest the path
-  /// (of the two through the axis when the plane passes through it, the nearer turn).
+  /// (of the two through the axis when the plane passes through it, the nearer turn, unless only
+  /// the other one lies within the joint's limits).
   void align(const KinematicChain& chain, const ApproachPath& path, JointVector* q) const;
 };
 

@@ -24,7 +24,7 @@ class DockingNlp : public Ipopt::TNLP {
              const JointVector& weights, double clearance_m)
       : chain_(chain), clearance_(clearance), target_(target), seed_(seed),
         reference_(reference), weights_(weights), clearance_m_(clearance_m),
-        rows_(constraint_rows(target.mode)),
+        rows_(constraint_rows(target)),
         pairs_(clearance ? static_cast<int>(clearance->pairs().size()) : 0) {}
 
   ConstrainedSolve result;
@@ -46,6 +46,8 @@ class DockingNlp : public Ipopt::TNLP {
       x_l[i] = std::isfinite(l.lower) ? l.lower : -kInfinity;
       x_u[i] = std::isfinite(l.upper) ? l.upper : kInfinity;
     }
+    // Equal bounds make Ipopt treat the held joint as a parameter (fixed_variable_treatment).
+    if (target_.held_joint >= 0) x_l[target_.held_joint] = x_u[target_.held_joint] = seed_[target_.held_joint];
     x_l[n - 1] = -kInfinity;  // s is free along the path
     x_u[n - 1] = kInfinity;
     for (Index k = 0; k < m; ++k) {
@@ -61,7 +63,7 @@ class DockingNlp : public Ipopt::TNLP {
     if (!init_x) return false;
     for (Index i = 0; i + 1 < n; ++i) {
       const JointLimits& l = chain_.joint(i).limits;
-      x[i] = std::min(std::max(seed_[i], l.lower), l.upper);
+      x[i] = i == target_.held_joint ? seed_[i] : std::min(std::max(seed_[i], l.lower), l.upper);
     }
     x[n - 1] = nearest_s(chain_, target_, x);
     return true;

@@ -46,7 +46,7 @@ void walk_towards_reference(const KinematicChain& chain, const DockingTarget& ta
   using KktVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxKkt, 1>;
   const int n = chain.dof();
   const int N = n + 1;
-  const int m = constraint_rows(target.mode);
+  const int m = constraint_rows(target);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxDof + 1> J(m, N);
   double g[6];
   Kkt K = Kkt::Zero(N + m, N + m);
@@ -57,7 +57,8 @@ void walk_towards_reference(const KinematicChain& chain, const DockingTarget& ta
     rhs.setZero();
     for (int i = 0; i < n; ++i) {
       K(i, i) = weights[i] * weights[i];
-      rhs[i] = -K(i, i) * (x[i] - reference[i]);
+      // A held joint stays put: its distance from the reference is not the walk's to close.
+      rhs[i] = i == target.held_joint ? 0.0 : -K(i, i) * (x[i] - reference[i]);
     }
     K.block(N, 0, m, N) = J;
     K.block(0, N, N, m) = J.transpose();
@@ -100,7 +101,7 @@ FastSolve solve_fixed(const KinematicChain& chain, const DockingTarget& target,
   solver.options.parameter_tolerance = 1e-15;
   const auto& summary = solver.Solve(f, &x);
 
-  const bool redundant = constraint_rows(target.mode) < n + 1;
+  const bool redundant = constraint_rows(target) < n + 1 - target.idle_joints;
   if (redundant && summary.final_cost < 1e-12) {
     walk_towards_reference(chain, target, x, reference, weights);
   }

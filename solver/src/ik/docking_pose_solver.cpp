@@ -217,9 +217,10 @@ std::optional<DockingPose> DockingPoseSolver::accept(const ApproachPath& path, J
 std::optional<DockingPose> DockingPoseSolver::solve_fast(const ApproachPath& path,
                                                          const JointVector& seed) const {
   check_seed(seed, "seed");
-  const internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
+  JointVector start = seed;
+  const internal::DockingTarget target = prepared(path, &start);
   const internal::FastSolve fast =
-      internal::solve_docking_lm(chain_, target, seed, reference_for(seed), weights_, options_);
+      internal::solve_docking_lm(chain_, target, start, reference_for(start), weights_, options_);
   if (!fast.converged) return std::nullopt;
   return accept(path, fast.q, nullptr);
 }
@@ -232,10 +233,11 @@ std::optional<DockingPose> DockingPoseSolver::solve_constrained(const ApproachPa
 std::optional<DockingPose> DockingPoseSolver::constrained(const ApproachPath& path, const JointVector& seed,
                                                           bool* ipopt_error) const {
   check_seed(seed, "seed");
-  const internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
-  const JointVector reference = reference_for(seed);
+  JointVector start = seed;
+  const internal::DockingTarget target = prepared(path, &start);
+  const JointVector reference = reference_for(start);
   const internal::ConstrainedSolve solved =
-      internal::solve_docking_ipopt(chain_, clearance_, target, seed, reference, weights_, options_);
+      internal::solve_docking_ipopt(chain_, clearance_, target, start, reference, weights_, options_);
   if (ipopt_error != nullptr && solved.outcome == internal::IpoptOutcome::kError) *ipopt_error = true;
   if (!solved.solved) return std::nullopt;
   if (auto pose = accept(path, solved.q, nullptr)) return pose;
@@ -252,7 +254,7 @@ std::optional<DockingPose> DockingPoseSolver::solve_one(const ApproachPath& path
   if (auto pose = solve_fast(path, seed)) return pose;
   if (reach_check(path) != NoPoseReason::kNone) return std::nullopt;
   for (const JointVector& s : seeds_) {
-    if (auto pose = solve_fast(path, aligned(path, s))) return pose;
+    if (auto pose = solve_fast(path, s)) return pose;
   }
   if (auto pose = solve_constrained(path, seed)) return pose;
   const int attempts = std::min<int>(options_.constrained_attempts, static_cast<int>(seeds_.size()));
@@ -262,14 +264,20 @@ std::optional<DockingPose> DockingPoseSolver::solve_one(const ApproachPath& path
   return std::nullopt;
 }
 
-JointVector DockingPoseSolver::aligned(const ApproachPath& path, const JointVector& seed) const {
+internal::DockingTarget DockingPoseSolver::prepared(const ApproachPath& path, JointVector* seed) const {
+  internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
   // On a planar arm the turning joint alone decides whether the arm's plane holds the path; the
   // rows that say so are dependent at every docking pose, so LM from a seed turned elsewhere
-  // converges slowly or not at all. Turned exactly, only the in-plane problem is left.
-  if (!docks_in_plane_only()) return seed;
-  JointVector q = seed;
-  structure_->align(chain_, path, &q);
-  return q;
+  // converges slowly or not at all, and the KKT walk and Ipopt, which need independent rows,
+  // stall. Turned exactly and held, only the in-plane problem is left.
+  if (!docks_in_plane_only() || !(plane_distance(path) <= options_.tolerance)) return target;
+  const std::optional<Eigen::Vector3d> normal = structure_->path_plane_normal(path);
+  if (!normal) return target;
+  structure_->align(chain_, path, seed);
+  target.held_joint = structure_->turning_joint;
+  target.plane_normal = *normal;
+  target.idle_joints = 1 + static_cast<int>(structure_->free_joints.size());
+  return target;
 }
 
 void DockingPoseSolver::add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const {
@@ -295,13 +303,14 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
     out.reason = geometry;
     return out;
   }
-  const internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
   NoPoseReason why = NoPoseReason::kNotFound;
   std::vector<JointVector> retry;  // seeds whose LM solution broke a limit or the clearance
   const auto try_seed = [&](const JointVector& seed) {
     check_seed(seed, "warm start");
+    JointVector start = seed;
+    const internal::DockingTarget target = prepared(path, &start);
     const internal::FastSolve fast =
-        internal::solve_docking_lm(chain_, target, seed, reference_for(seed), weights_, options_);
+        internal::solve_docking_lm(chain_, target, start, reference_for(start), weights_, options_);
     if (!fast.converged) return;
     NoPoseReason seed_why = NoPoseReason::kNotFound;
     if (auto pose = accept(path, fast.q, &seed_why)) {
@@ -312,7 +321,7 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
     }
   };
   for (const JointVector& seed : warm_starts) try_seed(seed);
-  for (const JointVector& seed : seeds_) try_seed(aligned(path, seed));
+  for (const JointVector& seed : seeds_) try_seed(seed);
 
   // Ipopt can find what the unconstrained LM cannot: where the solution set is a continuum
   // (redundant arm, axis mode), the bounds and the clearance constraints move the pose along it to

@@ -24,6 +24,7 @@ Evaluated evaluate(const KinematicChain& chain, const DockingTarget& target, con
   const int n = chain.dof();
   Evaluated e;
   chain.pose_and_jacobian(x, &e.pose, &e.Jg);
+  if (target.held_joint >= 0) e.Jg.col(target.held_joint).setZero();
   Eigen::Map<Eigen::Vector3d>{r} = e.pose.p_RT - (target.p_DP + x[n] * target.d);
   if (J != nullptr) {
     Eigen::Map<Eigen::MatrixXd> jac(J, rows, n + 1);
@@ -56,8 +57,55 @@ void docking_ls_residual(const KinematicChain& chain, const DockingTarget& targe
   }
 }
 
+namespace {
+
+// The constraint form of a target with a held joint: the full form's rows projected on the
+// directions within the plane (unit normal n, b = n × d), where the turning joint cannot act.
+void in_plane_constraints(const KinematicChain& chain, const DockingTarget& target, const double* x,
+                          double* g, double* J) {
+  const int n = chain.dof();
+  const int rows = constraint_rows(target);
+  double full[6];
+  double full_jacobian[6 * (kMaxDof + 1)];
+  const int full_rows = constraint_rows(target.mode);
+  DockingTarget free = target;
+  free.held_joint = -1;
+  docking_constraints(chain, free, x, full, J != nullptr ? full_jacobian : nullptr);
+  const Eigen::Vector3d& normal = target.plane_normal;
+  const Eigen::Vector3d b = normal.cross(target.d);
+  // Each in-plane row as a combination of the full form's rows.
+  Eigen::Matrix<double, kInPlaneFullRows, 6> P = Eigen::Matrix<double, kInPlaneFullRows, 6>::Zero();
+  P.block<1, 3>(0, 0) = target.d.transpose();
+  P.block<1, 3>(1, 0) = b.transpose();
+  if (target.mode == OrientationMode::kFull) {
+    P.block<1, 3>(2, 3) = normal.transpose();
+    P.block<1, 3>(3, 3) = target.R_DG.col(0).transpose();
+  }
+  if (target.mode == OrientationMode::kAxis) {
+    // x_TCP·b from the rows x_TCP·h and x_TCP·w: b lies in span(h, w) (it is perpendicular to d).
+    P(2, 3) = b.dot(target.h);
+    P(2, 4) = b.dot(target.w);
+  }
+  // Plain loops: the fast path allocates nothing, and dynamic-size Eigen products may.
+  for (int row = 0; row < rows; ++row) {
+    g[row] = 0.0;
+    for (int k = 0; k < full_rows; ++k) g[row] += P(row, k) * full[k];
+  }
+  if (J == nullptr) return;
+  for (int c = 0; c <= n; ++c) {
+    for (int row = 0; row < rows; ++row) {
+      double v = 0.0;
+      for (int k = 0; k < full_rows; ++k) v += P(row, k) * full_jacobian[c * full_rows + k];
+      J[c * rows + row] = c == target.held_joint ? 0.0 : v;
+    }
+  }
+}
+
+}  // namespace
+
 void docking_constraints(const KinematicChain& chain, const DockingTarget& target, const double* x,
                          double* g, double* J) {
+  if (target.held_joint >= 0) return in_plane_constraints(chain, target, x, g, J);
   const int n = chain.dof();
   const int rows = constraint_rows(target.mode);
   const Evaluated e = evaluate(chain, target, x, g, J, rows);

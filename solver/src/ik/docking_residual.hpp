@@ -20,6 +20,16 @@ struct DockingTarget {
   // Projection-plane basis: needed in axis mode only (zero is fine for full mode).
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  // A planar arm whose turning joint has been turned to the plane that holds the path: that joint
+  // is held where it is (its Jacobian column is zero in both forms), and the constraint form keeps
+  // only the conditions within the plane. With the joint free, the out-of-plane position and the
+  // out-of-plane turn of the x axis both depend on it alone, so the full set is rank-deficient at
+  // every docking pose, which a KKT solve and Ipopt's constraint qualification cannot take.
+  int held_joint = -1;                                       // -1: every joint free
+  Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero();   // unit normal of that plane
+  // Joints no condition depends on (the held one, a free roll): an arm is redundant only when the
+  // conditions leave more than these unknowns free, and only then walks towards the reference.
+  int idle_joints = 0;
 
   static DockingTarget Of(const ApproachPath& path, const DockingPoseOptions& options) {
     const ApproachDirection& a = path.direction();
@@ -39,6 +49,14 @@ inline int ls_rows(OrientationMode mode) {
 /// x_TCP·w). Independent at a docking pose (what Ipopt's constraint qualification needs); also
 /// zero at the frame turned by π, which verification rejects.
 inline int constraint_rows(OrientationMode mode) { return mode == OrientationMode::kFull ? 6 : 5; }
+/// With a held joint, the in-plane rows only: with b = n × d in the plane, 2 position (r·d, r·b)
+/// + 2 (full: e·n, the pitch, and e·x_G, the roll, of e = ½ Σ g_k × x_k) or + 1 (axis: x_TCP·b).
+inline constexpr int kInPlaneFullRows = 4;
+inline constexpr int kInPlaneAxisRows = 3;
+inline int constraint_rows(const DockingTarget& target) {
+  if (target.held_joint < 0) return constraint_rows(target.mode);
+  return target.mode == OrientationMode::kFull ? kInPlaneFullRows : kInPlaneAxisRows;
+}
 
 /// r = [p_TCP(q) - (p_DP + s d); orientation rows], J (may be null): rows x (n+1), column-major.
 void docking_ls_residual(const KinematicChain& chain, const DockingTarget& target, const double* x,

@@ -46,8 +46,10 @@ NearestAttempt DockingPoseSolver::nearest_attempt(const ApproachPath& path) cons
   best.path_distance_m = (r - d * d.dot(r)).norm();
   double best_error = std::numeric_limits<double>::infinity();
   for (const JointVector& seed : seeds_) {
+    JointVector start = seed;
+    const internal::DockingTarget held = prepared(path, &start);
     const internal::FastSolve fast =
-        internal::solve_docking_lm(chain_, target, seed, reference_for(seed), weights_, options_);
+        internal::solve_docking_lm(chain_, held, start, reference_for(start), weights_, options_);
     JointVector q = fast.q;
     wrap_into_limits(&q);
     const auto [position, angle] = error_parts(chain_, target, q);

@@ -18,6 +18,7 @@ namespace dockplan::solver {
 class ClearanceModel;
 namespace internal {
 struct ChainStructure;
+struct DockingTarget;
 }
 
 /// Which rotations of the grasp frame a docking pose must match.
@@ -163,8 +164,9 @@ class DockingPoseSolver {
   std::optional<DockingPose> constrained(const ApproachPath& path, const JointVector& seed,
                                          bool* ipopt_error) const;
   void add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const;
-  // seed with a planar arm's turning joint turned to the path's plane (else seed itself).
-  JointVector aligned(const ApproachPath& path, const JointVector& seed) const;
+  // The docking conditions of path for a solve from *seed; on a planar arm and a path in its
+  // plane, *seed turned to that plane and its turning joint held there.
+  internal::DockingTarget prepared(const ApproachPath& path, JointVector* seed) const;
 
   const KinematicChain& chain_;
   const ClearanceModel* clearance_;
