@@ -216,6 +216,10 @@ void set_options(Ipopt::OptionsList& o) {
   o.SetIntegerValue("max_iter", 200);
   o.SetNumericValue("bound_push", 1e-8);
   o.SetNumericValue("bound_frac", 1e-8);
+  // Ipopt relaxes every bound by 1e-8 by default, the docking equalities and the joint limits
+  // alike: a pose it ends at a limit then misses the docking tolerance (1e-9) and lies a hair
+  // beyond the limit, where the LM polish, which knows no limits, cannot bring it back.
+  o.SetNumericValue("bound_relax_factor", 0.0);
   // Monotone barrier from a small μ: the seed is usually near a solution, and the adaptive
   // strategy's extra linear solves cost more than they save on a problem this small.
   o.SetStringValue("mu_strategy", "monotone");
