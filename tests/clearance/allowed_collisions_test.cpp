@@ -57,6 +57,22 @@ TEST(AllowedCollisions, ShippedSrdfExemptsTheLinksTouchingTheDs) {
   EXPECT_NE(which.link_a, "slew_link");
 }
 
+// The rail arm's turret turns about the yaw axis 5 mm off the DS surface and slides only along
+// the DS axis: a gap no joint changes, inside the clearance. Checked, it rejected every pose.
+TEST(AllowedCollisions, RailArmTurretKeepsItsFixedGapToTheDsUnchecked) {
+  const std::filesystem::path urdf = testing::model_dir() / "rail_6dof.urdf";
+  const KinematicChain chain = KinematicChain::FromUrdfFile(urdf);
+  const ClearanceModel m = ClearanceModel::Load(chain, urdf);
+  EXPECT_FALSE(checks(m, "turret", "ds_body"));
+  // Stretched out away from the DS, at any rail position and turn of the turret, the arm is clear.
+  for (const double rail : {-0.5, 0.0, 0.5}) {
+    for (const double yaw : {-1.2, 0.0, 1.2}) {
+      const std::vector<double> q{rail, yaw, 0.0, 0.0, 0.0, 0.0};
+      EXPECT_GE(m.min_clearance(q.data()), kDefaultClearanceM) << "rail " << rail << " yaw " << yaw;
+    }
+  }
+}
+
 TEST(AllowedCollisions, WithoutSrdfTheUpperArmIsCheckedAgainstTheDs) {
   const auto dir = scratch_model_dir();
   const auto urdf = dir / "reference_5dof.urdf";

@@ -154,7 +154,7 @@ dockplan_cli_test(analyze_tip_flag_and_study_differ ARGS analyze --model ${vendo
 foreach(arm industrial_6dof redundant_7dof rail_6dof)
   dockplan_cli_test(model_${arm} ARGS model ${models}/${arm}.urdf PASS "chain ds_body -> tcp")
 endforeach()
-foreach(arm industrial_6dof redundant_7dof)
+foreach(arm industrial_6dof redundant_7dof rail_6dof)
   dockplan_cli_test(ik_bench_${arm} ARGS ik-bench --model ${models}/${arm}.urdf --samples 100 --json
     PASS "\"success_rate_cold\": 1\\.0")
 endforeach()
@@ -172,6 +172,14 @@ dockplan_cli_test(ik_bench_ypr_4dof ARGS ik-bench --model ${models}/ypr_4dof.urd
   PASS "\"success_rate_cold\": 1\\.0")
 dockplan_cli_test(motion_ypr_4dof ARGS motion --model ${models}/ypr_4dof.urdf
   --from 0 0 0 0 --to 30 -20 40 120 PASS "limits: ok")
+# The rail arm with collision checking: its in-plane paths have poses clear of the DS (the turret's
+# fixed 5 mm gap to the DS is exempt in its SRDF), and the analysis says why the others have none.
+dockplan_cli_test(ik_rail_6dof_in_plane_with_collision ARGS ik --model ${models}/rail_6dof.urdf
+  --heading 180 --pitch 0 --offset 0 0.2 PASS "[0-9]+ docking poses?:")
+dockplan_cli_test(analyze_rail_6dof_in_plane_paths ARGS analyze --model ${models}/rail_6dof.urdf
+  --study ${PROJECT_SOURCE_DIR}/tests/data/small_collision.yaml --no-cache
+  --out ${CMAKE_CURRENT_BINARY_DIR}/rail-small
+  PASS "9 feasible, 0 guaranteed paths.*only the yaw joint turns: it docks only paths in such a plane, 9 of the 81")
 dockplan_cli_test(motion_rail_6dof ARGS motion --model ${models}/rail_6dof.urdf
   --from 0 0 0 0 0 0 --to 0.3 -20 40 10 -30 270 PASS "limits: ok")
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <numbers>
 #include <random>
 #include <string>
@@ -133,6 +134,76 @@ TEST(PlanarArm, RailArmInFullModeFindsEveryTargetCold) {
     EXPECT_TRUE(solver.solve_one(path, JointVector::Zero(chain.dof()))) << "target " << k;
   }
   EXPECT_GT(tried, 25);
+}
+
+// The grasp of a random configuration within the whole joint box (continuous joints within ±π),
+// with the options of its roll; nothing when it faces within 5° of vertical (path_of_grasp).
+struct RailTarget {
+  JointVector q;
+  ApproachPath path;
+  DockingPoseOptions options;
+};
+std::optional<RailTarget> rail_target(const KinematicChain& chain, const JointVector& q) {
+  const Eigen::Isometry3d X = chain.X_RT(q);
+  if (std::abs(X.linear()(2, 0)) > std::sin(85.0 * std::numbers::pi / 180.0)) return std::nullopt;
+  const Eigen::Vector3d p_DR = chain.X_R_fixed("base_link").translation();
+  const GraspedPath g = path_of_grasp(X.linear(), X.translation(), p_DR);
+  DockingPoseOptions options;
+  options.roll_rad = g.roll_rad;
+  return RailTarget{q, ApproachPath(g.direction, g.u_m, g.v_m, p_DR), options};
+}
+
+JointVector random_within_limits(const KinematicChain& chain, std::mt19937_64& rng) {
+  JointVector q(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    const auto& l = chain.joint(i).limits;
+    q[i] = std::uniform_real_distribution<double>(std::max(l.lower, -std::numbers::pi),
+                                                  std::min(l.upper, std::numbers::pi))(rng);
+  }
+  return q;
+}
+
+// Near the rail's ends and the yaw's limits the two-dimensional pose family (rail and s slide
+// the grasp point together) leaves the limits wherever LM meets it; the walk towards the seed
+// has to bring it back, which needs independent docking rows: the turning joint held.
+TEST(PlanarArm, RailArmFindsTargetsNearItsLimitsCold) {
+  const KinematicChain& chain = chain_of("rail_6dof");
+  JointVector mid(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    const auto& l = chain.joint(i).limits;
+    mid[i] = std::isfinite(l.lower) ? 0.5 * (l.lower + l.upper) : 0.0;
+  }
+  std::mt19937_64 rng(1);
+  int tried = 0;
+  while (tried < 300) {
+    const auto target = rail_target(chain, random_within_limits(chain, rng));
+    if (!target) continue;
+    ++tried;
+    const DockingPoseSolver solver(chain, nullptr, target->options);
+    EXPECT_TRUE(solver.solve_one(target->path, mid)) << "target " << tried << ": q = " << target->q.transpose();
+  }
+}
+
+// A warm start past the rail's end: the nearest docking pose has the rail at its stop, where
+// Ipopt's default bound relaxation left it a hair beyond the limit and off the docking tolerance.
+TEST(PlanarArm, RailArmConstrainedSolveEndsAtTheRailsStop) {
+  const KinematicChain& chain = chain_of("rail_6dof");
+  std::mt19937_64 rng(5);
+  int tried = 0;
+  while (tried < 10) {
+    JointVector q = random_within_limits(chain, rng);
+    q[0] = chain.joint(0).limits.upper;
+    const auto target = rail_target(chain, q);
+    if (!target) continue;
+    ++tried;
+    const DockingPoseSolver solver(chain, nullptr, target->options);
+    JointVector warm = q;
+    warm[0] += 0.05;
+    const auto pose = solver.solve_constrained(target->path, warm);
+    ASSERT_TRUE(pose) << "q = " << q.transpose();
+    EXPECT_TRUE(chain.within_limits(pose->q));
+    EXPECT_LE(pose->residual, 1e-9);
+  }
 }
 
 TEST(PlanarArm, APathOutOfThePlaneIsToldSo) {
