@@ -180,6 +180,12 @@ dockplan_cli_test(analyze_rail_6dof_in_plane_paths ARGS analyze --model ${models
   --study ${PROJECT_SOURCE_DIR}/tests/data/small_collision.yaml --no-cache
   --out ${CMAKE_CURRENT_BINARY_DIR}/rail-small
   PASS "9 feasible, 0 guaranteed paths.*only the yaw joint turns: it docks only paths in such a plane, 9 of the 81")
+# The shipped quick collision study: all 25 in-plane paths of each head-on direction, the lowest
+# two (rail at its stop) too.
+dockplan_cli_test(analyze_rail_6dof_quick_collision ARGS analyze --model ${models}/rail_6dof.urdf
+  --study ${models}/studies/quick_collision.yaml --no-cache --quiet --threads 2
+  --out ${CMAKE_CURRENT_BINARY_DIR}/rail-quick
+  PASS "180 +0 +25 [^\n]*\n +180 +15 +25 ")
 dockplan_cli_test(motion_rail_6dof ARGS motion --model ${models}/rail_6dof.urdf
   --from 0 0 0 0 0 0 --to 0.3 -20 40 10 -30 270 PASS "limits: ok")
 

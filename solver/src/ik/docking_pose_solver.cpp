@@ -317,7 +317,10 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
       add_distinct(&out.poses, std::move(*pose));
     } else {
       if (why == NoPoseReason::kNotFound || seed_why == NoPoseReason::kCollision) why = seed_why;
-      retry.push_back(seed);
+      // A held planar arm's LM pose lies on its pose family, often only past a limit (the rail
+      // and s slide the grasp point together, and LM stops wherever it meets the family): Ipopt
+      // from there only has to slide back along it.
+      retry.push_back(target.held_joint >= 0 ? JointVector(fast.q) : seed);
     }
   };
   for (const JointVector& seed : warm_starts) try_seed(seed);
