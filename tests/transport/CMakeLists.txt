@@ -23,6 +23,12 @@ dockplan_test(docking_conversions_test
   DEPENDS dockplan::transport
   LABELS transport)
 
+# The topics' QoS as Fast DDS gets it (no participant).
+dockplan_test(topic_qos_test
+  SOURCES topic_qos_test.cpp
+  DEPENDS dockplan::transport
+  LABELS transport)
+
 # The docking controller over DDS: spawns `dockplan serve` and `dockplan vehicle`.
 dockplan_test(docking_process_test
   SOURCES docking_process_test.cpp

@@ -37,7 +37,8 @@ void apply(const TopicQos& topic_qos, Qos& qos) {
   }
   qos.data_sharing().off();
   // Read only when DDS-Security is on; see kSessionKeyBlocks.
-  qos.properties().properties().emplace_back(std::string(kSessionKeyBlocksProperty), std::string(kSessionKeyBlocks));
+  qos.properties().properties().emplace_back(std::string(kSessionKeyBlocksProperty),
+                                             std::string(kSessionKeyBlocks));
 }
 
 }  // namespace
@@ -57,7 +58,8 @@ dds::DataReaderQos ReaderQos(const TopicQos& topic_qos) {
   dds::DataReaderQos qos;
   apply(topic_qos, qos);
   if (topic_qos.heartbeat_response_delay_s > 0.0) {
-    qos.reliable_reader_qos().times.heartbeatResponseDelay = duration(topic_qos.heartbeat_response_delay_s);
+    qos.reliable_reader_qos().times.heartbeatResponseDelay =
+        duration(topic_qos.heartbeat_response_delay_s);
   }
   return qos;
 }

@@ -77,9 +77,12 @@ inline constexpr TopicQos kService{.reliable = true, .transient_local = false, .
 /// vendor's client needs one, see service.hpp). Readers requesting AUTOMATIC (the default of
 /// every vendor and of ROS 2) match it; the lease only sets how long a reader counts the writer
 /// alive without a reply (every write asserts it): a day, as nothing reads service liveliness.
-inline constexpr TopicQos kServiceReply{.reliable = true, .transient_local = false, .depth = 256,
-                                        .deadline_s = 0.0, .liveliness_lease_s = 86400.0,
-                                        .manual_liveliness = true, .heartbeat_response_delay_s = 0.02, .heartbeat_period_s = 0.05};
+inline constexpr TopicQos kServiceReply = [] {
+  TopicQos reply = kService;
+  reply.liveliness_lease_s = 86400.0;
+  reply.manual_liveliness = true;
+  return reply;
+}();
 /// rt/dockplan/docking_status: a late joiner gets the current status. Liveliness AUTOMATIC with
 /// a 2 s lease (Fast DDS asserts it every lease/3): a reader sees the planner not alive within
 /// 2 s of its process dying or being cut off, before the 3 s participant lease unmatches it.
