@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
 
 #include "dockplan/transport/participant.hpp"
@@ -131,6 +132,14 @@ TEST_F(PlanServiceTest, MalformedRequestsGetErrorRepliesAndServiceKeepsServing) 
   good.heading_rad(std::numbers::pi);
   EXPECT_EQ(ask(good).status(), msg::PlanReply_Constants::OK);
   EXPECT_EQ(server.service().served(), 5u);
+}
+
+// Fast DDS's intraprocess delivery can starve a late-matched reader for good (see participant.cpp):
+// participants of one process talk through the transports, as separate programs do.
+TEST_F(PlanServiceTest, ParticipantsOfOneProcessTalkThroughTheTransports) {
+  auto one = participant("one");
+  EXPECT_EQ(eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings().intraprocess_delivery,
+            eprosima::fastrtps::INTRAPROCESS_OFF);
 }
 
 // 4 clients, each its own participant and thread, 250 requests each with distinct offsets: every

@@ -25,6 +25,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 namespace dockplan::transport {
 namespace dds = eprosima::fastdds::dds;
@@ -175,12 +176,30 @@ void log_fast_dds_to_stderr() {
   });
 }
 
+// Fast DDS 2.9 hands samples between endpoints of one process directly (intraprocess delivery),
+// and there a volatile reliable reader that matched a busy writer late can receive nothing from it
+// for good: seen as one of four in-process plan clients getting none of the ~750 replies its
+// matched reader was sent (1 run in ~40 under load; 0 in 400 with delivery off). Everything goes
+// through the transports instead (shared memory for endpoints of one host), as between processes.
+// Set once, after the default profiles file (if any) was read; a user's XML profile that sets
+// <library_settings> is read later and wins.
+void deliver_through_transports() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    dds::DomainParticipantFactory::get_instance()->load_profiles();
+    eprosima::fastrtps::LibrarySettingsAttributes settings;
+    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  });
+}
+
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options, const std::string& name)
     : domain_id_(options.domain_id) {
   Validate(options);
   log_fast_dds_to_stderr();
+  deliver_through_transports();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
   if (options.profile_file.empty()) {
