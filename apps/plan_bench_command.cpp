@@ -58,6 +58,7 @@ struct BenchArgs {
   double setpoint_rate_hz = 0.0;
   int monitor_priority = 0;
   bool shared_client = false;
+  bool as_setpoint_monitor = false;
   DdsFlags dds;
 };
 
@@ -199,6 +200,7 @@ int load(const BenchArgs& args) {
   options.dds = args.dds.options();
   options.where = args.dds.describe();
   options.json = args.json;
+  if (args.as_setpoint_monitor) return RunSetpointMonitor(options);
   std::unique_ptr<ServiceProcess> service;
   if (args.start_service) {
     if (args.service_pid != 0) throw std::invalid_argument("--service-pid: not with --start-service (its child is sampled)");
@@ -307,6 +309,8 @@ Command add_plan_bench_command(CLI::App& app) {
                   "load mode: SCHED_FIFO priority 1-99 of the setpoint reader's DDS threads, as a real-time bridge "
                   "runs them (0: default scheduler; needs root or CAP_SYS_NICE)")
       ->capture_default_str();
+  // Internal: how plan-bench starts its setpoint monitor child (PlanLoadOptions::as_setpoint_monitor).
+  sub->add_flag("--as-setpoint-monitor", args->as_setpoint_monitor)->group("");
   add_dds_flags(sub, &args->dds);
   return {sub, [args]() { return bench(*args); }};
 }

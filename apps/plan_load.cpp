@@ -2,8 +2,14 @@
 
 #include "plan_load.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <pthread.h>
 #include <sched.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -77,6 +83,98 @@ auto with_fifo_priority(int priority, Make&& make) {
   return make();
 }
 
+// The setpoint monitor child (see PlanLoadOptions::as_setpoint_monitor). Line protocol: the
+// child writes "matched" once its reader matched a setpoint writer; the parent writes "start" and
+// later "stop"; the child answers "gaps G", "arrivals N" and N arrival times (s since "start").
+class SetpointMonitorProcess {
+ public:
+  SetpointMonitorProcess() {
+    std::vector<std::string> args = own_command_line();
+    args.emplace_back("--as-setpoint-monitor");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    int to_child[2], from_child[2];
+    if (pipe2(to_child, O_CLOEXEC) != 0 || pipe2(from_child, O_CLOEXEC) != 0) {
+      throw std::runtime_error("setpoint monitor: pipe: " + std::string(std::strerror(errno)));
+    }
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, to_child[0], STDIN_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, from_child[1], STDOUT_FILENO);
+    const int error = posix_spawn(&pid_, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(to_child[0]);
+    ::close(from_child[1]);
+    to_ = to_child[1];
+    from_ = from_child[0];
+    if (error != 0) throw std::runtime_error("setpoint monitor: could not start it: " + std::string(std::strerror(error)));
+  }
+  ~SetpointMonitorProcess() {
+    ::close(to_);
+    ::close(from_);
+    for (int k = 0; k < 500; ++k) {
+      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  SetpointMonitorProcess(const SetpointMonitorProcess&) = delete;
+  SetpointMonitorProcess& operator=(const SetpointMonitorProcess&) = delete;
+
+  /// The child's next line, or "" when it closed its output or timeout_s passed.
+  std::string line(double timeout_s) {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    for (;;) {
+      if (const auto eol = buffer_.find('\n'); eol != std::string::npos) {
+        std::string out = buffer_.substr(0, eol);
+        buffer_.erase(0, eol + 1);
+        return out;
+      }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      pollfd fd{from_, POLLIN, 0};
+      if (left <= 0 || ::poll(&fd, 1, static_cast<int>(left)) <= 0) return "";
+      char chunk[4096];
+      const ssize_t n = ::read(from_, chunk, sizeof chunk);
+      if (n <= 0) return "";
+      buffer_.append(chunk, static_cast<std::size_t>(n));
+    }
+  }
+  void say(const std::string& word) {
+    const std::string text = word + "\n";
+    if (::write(to_, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
+      throw std::runtime_error("setpoint monitor: it went away");
+    }
+  }
+
+ private:
+  static std::vector<std::string> own_command_line() {
+    std::ifstream in("/proc/self/cmdline", std::ios::binary);
+    std::vector<std::string> args;
+    std::string arg;
+    while (std::getline(in, arg, '\0')) args.push_back(arg);
+    return args;
+  }
+
+  pid_t pid_ = -1;
+  int to_ = -1, from_ = -1;
+  std::string buffer_;
+};
+
+// "stop", then the child's answer (see SetpointMonitorProcess).
+void read_arrivals(SetpointMonitorProcess& monitor, std::vector<double>* arrivals_s, std::uint64_t* gaps) {
+  monitor.say("stop");
+  const std::string gaps_line = monitor.line(30.0), count_line = monitor.line(30.0);
+  unsigned long long g = 0, n = 0;
+  if (std::sscanf(gaps_line.c_str(), "gaps %llu", &g) != 1 || std::sscanf(count_line.c_str(), "arrivals %llu", &n) != 1) {
+    throw std::runtime_error("setpoint monitor: no figures from it (got '" + gaps_line + "')");
+  }
+  *gaps = g;
+  arrivals_s->reserve(n);
+  for (unsigned long long k = 0; k < n; ++k) arrivals_s->push_back(std::stod(monitor.line(30.0)));
+}
+
 struct ClientResult {
   std::vector<double> round_trips_us;
   std::uint64_t lost = 0;         // no reply within the timeout (or not written)
@@ -111,6 +209,15 @@ int RunPlanLoad(const PlanLoadOptions& o) {
     throw std::invalid_argument("--service-pid = " + std::to_string(o.service_pid) + ": no such process to sample");
   }
 
+  // The controller's setpoint stream, as the bridge sees it, read in a process of its own.
+  std::unique_ptr<SetpointMonitorProcess> monitor;
+  if (o.setpoint_rate_hz > 0.0) {
+    monitor = std::make_unique<SetpointMonitorProcess>();
+    if (monitor->line(60.0) != "matched") {
+      throw std::runtime_error("--setpoint-rate: the setpoint monitor did not start reading on " + o.where +
+                               " (its message is above)");
+    }
+  }
   transport::Participant participant(transport::ForEnclave(o.dds, "operator"), "dockplan plan-bench clients");
   std::vector<std::unique_ptr<transport::PlanClient>> clients;
   const int client_objects = o.shared_client ? 1 : o.clients;
@@ -121,34 +228,12 @@ int RunPlanLoad(const PlanLoadOptions& o) {
     }
   }
 
-  // The controller's setpoint stream, as the bridge sees it.
-  std::unique_ptr<transport::Participant> monitor_participant;
-  std::unique_ptr<transport::Reader<msg::JointSetpointPubSubType>> monitor;
-  std::mutex monitor_mutex;
   std::vector<double> arrivals_s;
-  std::uint64_t setpoint_gaps = 0, last_seq = 0;
-  std::atomic<bool> recording{false};
+  std::uint64_t setpoint_gaps = 0;
   const auto t0 = Clock::now();
-  if (o.setpoint_rate_hz > 0.0) {
-    arrivals_s.reserve(static_cast<std::size_t>(o.setpoint_rate_hz * (o.seconds + 5.0)));
-    monitor_participant = with_fifo_priority(o.monitor_priority, [&] {
-      return std::make_unique<transport::Participant>(transport::ForEnclave(o.dds, "bridge"), "dockplan plan-bench setpoints");
-    });
-    monitor = std::make_unique<transport::Reader<msg::JointSetpointPubSubType>>(
-        *monitor_participant, transport::topics::kJointSetpoint, transport::qos::kStreamReader,
-        [&](msg::JointSetpoint& sp, const eprosima::fastdds::dds::SampleInfo&) {
-          const double now = seconds_since(t0);
-          if (!recording) return;
-          std::lock_guard lock(monitor_mutex);
-          if (last_seq != 0 && sp.seq() != last_seq + 1) ++setpoint_gaps;
-          last_seq = sp.seq();
-          arrivals_s.push_back(now);
-        });
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    while (monitor->matched().count() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (monitor->matched().count() == 0) throw std::runtime_error("--setpoint-rate: no setpoint stream on " + o.where + " within 30 s");
+  if (monitor) {
+    monitor->say("start");
   }
-
   const std::string load_before = load_average();
   std::atomic<bool> stop{false};
   // RSS once a second.
@@ -162,7 +247,6 @@ int RunPlanLoad(const PlanLoadOptions& o) {
       }
     });
   }
-  recording = true;
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(o.timeout_s));
   std::vector<ClientResult> results(static_cast<std::size_t>(o.clients));
   std::vector<std::thread> threads;
@@ -211,7 +295,7 @@ int RunPlanLoad(const PlanLoadOptions& o) {
   for (auto& t : threads) t.join();
   for (std::size_t k = 0; k < clients.size(); ++k) results[k].stray = clients[k]->stray_replies();
   const double measured_s = seconds_since(t0);
-  recording = false;
+  if (monitor) read_arrivals(*monitor, &arrivals_s, &setpoint_gaps);
   stop = true;
   if (sampler.joinable()) sampler.join();
   const std::string load_after = load_average();
@@ -241,7 +325,6 @@ int RunPlanLoad(const PlanLoadOptions& o) {
   out["load_average_before"] = load_before;
   out["load_average_after"] = load_after;
   if (o.setpoint_rate_hz > 0.0) {
-    std::lock_guard lock(monitor_mutex);
     std::vector<double> errors_us;
     const double period = 1.0 / o.setpoint_rate_hz;
     for (std::size_t k = 1; k < arrivals_s.size(); ++k) {
@@ -303,6 +386,53 @@ int RunPlanLoad(const PlanLoadOptions& o) {
     std::printf("load average before %s, after %s\n", load_before.c_str(), load_after.c_str());
   }
   return total.lost == 0 && total.crossed == 0 ? 0 : 1;
+}
+
+int RunSetpointMonitor(const PlanLoadOptions& o) {
+  auto participant = with_fifo_priority(o.monitor_priority, [&] {
+    return std::make_unique<transport::Participant>(transport::ForEnclave(o.dds, "bridge"), "dockplan plan-bench setpoints");
+  });
+  std::mutex mutex;
+  std::vector<double> arrivals_s;
+  arrivals_s.reserve(static_cast<std::size_t>(std::max(1.0, o.setpoint_rate_hz) * 3600.0));
+  std::uint64_t gaps = 0, last_seq = 0;
+  bool recording = false;
+  Clock::time_point t0;
+  transport::Reader<msg::JointSetpointPubSubType> reader(
+      *participant, transport::topics::kJointSetpoint, transport::qos::kStreamReader,
+      [&](msg::JointSetpoint& sp, const eprosima::fastdds::dds::SampleInfo&) {
+        const auto now = Clock::now();
+        std::lock_guard lock(mutex);
+        if (!recording) return;
+        if (last_seq != 0 && sp.seq() != last_seq + 1) ++gaps;
+        last_seq = sp.seq();
+        arrivals_s.push_back(std::chrono::duration<double>(now - t0).count());
+      });
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (reader.matched().count() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  if (reader.matched().count() == 0) {
+    std::cerr << "dockplan plan-bench: setpoint monitor: no setpoint stream on " << o.where << " within 30 s\n";
+    return 1;
+  }
+  std::cout << "matched" << std::endl;
+  std::string word;
+  if (!std::getline(std::cin, word) || word != "start") return 1;
+  {
+    std::lock_guard lock(mutex);
+    t0 = Clock::now();
+    recording = true;
+  }
+  std::getline(std::cin, word);  // "stop", or the parent went away
+  std::vector<double> out;
+  {
+    std::lock_guard lock(mutex);
+    recording = false;
+    out.swap(arrivals_s);
+  }
+  std::printf("gaps %llu\narrivals %zu\n", static_cast<unsigned long long>(gaps), out.size());
+  for (double t : out) std::printf("%.9f\n", t);
+  std::fflush(stdout);
+  return 0;
 }
 
 }  // namespace dockplan::apps

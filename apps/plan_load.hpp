@@ -27,6 +27,13 @@ struct PlanLoadOptions {
   /// from the thread that creates them), as a real-time bridge would run its receiver; 0: the
   /// default scheduler. Needs root or CAP_SYS_NICE; refused with a message otherwise.
   int monitor_priority = 0;
+  /// Where the setpoint reader runs: false (the default) in a child process of its own, started
+  /// as `<this program's command line> --as-setpoint-monitor`; true: this process is that child.
+  /// A process of its own, as a bridge is: with DDS-Security, OpenSSL 3.0 takes one process-wide
+  /// lock on every secured sample received, and SCHED_FIFO receive threads contending for it with
+  /// the client threads' (which cannot run while the FIFO threads spin for it on both cores)
+  /// stalled the whole machine until the kernel's real-time throttling (0.95 s of every second).
+  bool as_setpoint_monitor = false;
   transport::ParticipantOptions dds;  ///< security_dir unresolved: clients take "operator", the setpoint reader "bridge"
   std::string where;               ///< what the output says about the DDS setup
   bool json = false;
@@ -35,5 +42,9 @@ struct PlanLoadOptions {
 /// Runs the load and prints its figures; 0 when no reply was lost or crossed, 1 otherwise.
 /// Throws std::invalid_argument naming the option for a bad value.
 int RunPlanLoad(const PlanLoadOptions& options);
+
+/// The setpoint monitor child's side of RunPlanLoad (options.as_setpoint_monitor): reads
+/// rt/dockplan/joint_setpoint and answers its parent on stdin/stdout; 0 when done.
+int RunSetpointMonitor(const PlanLoadOptions& options);
 
 }  // namespace dockplan::apps

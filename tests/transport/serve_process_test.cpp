@@ -25,10 +25,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "dockplan/msg/JointSetpoint.h"
+#include "dockplan/msg/JointSetpointPubSubTypes.h"
 #include "dockplan/planner/analysis_cache.hpp"
 #include "dockplan/planner/analysis_files.hpp"
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/plan_service.hpp"
+#include "dockplan/transport/topic.hpp"
 #include "child_process.hpp"
 #include "small_analysis.hpp"
 #include "test_domain.hpp"
@@ -335,6 +338,59 @@ TEST_F(ServeProcessTest, PlanBenchReportsItsFigures) {
   // One service's progress on stderr: the baseline's ("... (fixed reply) ...") goes to its log.
   EXPECT_EQ(output.find("(fixed reply)"), std::string::npos) << output;
   EXPECT_NE(output.find("dockplan serve: serving"), std::string::npos) << output;
+}
+
+// Processes whose command line holds `word` (as one argument).
+int processes_with_argument(const std::string& word) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(entry.path() / "cmdline", std::ios::binary);
+    std::string arg;
+    while (std::getline(in, arg, '\0')) {
+      if (arg == word) {
+        ++n;
+        break;
+      }
+    }
+  }
+  return n;
+}
+
+// Load mode's setpoint timing: a stream written here at 200 Hz is read by plan-bench's monitor
+// child (a process of its own), whose figures come back in the JSON; the child is gone after.
+TEST_F(ServeProcessTest, PlanBenchTimesTheSetpointStreamInAMonitorProcess) {
+  transport::ParticipantOptions options;
+  options.domain_id = domain;
+  transport::Participant participant(options, "setpoint source");
+  transport::Writer<msg::JointSetpointPubSubType> writer(participant, transport::topics::kJointSetpoint,
+                                                         transport::qos::kStream);
+  std::atomic<bool> stop{false};
+  std::thread source([&] {
+    msg::JointSetpoint setpoint;
+    setpoint.position(std::vector<double>(5, 0.0));
+    for (std::uint64_t seq = 1; !stop; ++seq) {
+      setpoint.seq(seq);
+      writer.write(setpoint);
+      std::this_thread::sleep_for(5ms);
+    }
+  });
+  const auto [output, code] = run("plan-bench --start-service --model " + testing::reference_urdf() + " --analysis " +
+                                  analysis_file + " --clients 2 --seconds 2 --setpoint-rate 200 --json --domain " +
+                                  std::to_string(domain));
+  stop = true;
+  source.join();
+  // Exit 1: load mode counts a reply off its asked grid offset as crossed, and the small test
+  // analysis's grid is not the one load mode asks for; only the setpoint figures matter here.
+  ASSERT_EQ(code, 1) << output;
+  const auto json = nlohmann::json::parse(output.substr(output.find('{')));
+  ASSERT_TRUE(json.contains("setpoints")) << output;
+  const auto& setpoints = json["setpoints"];
+  EXPECT_GT(setpoints["received"].get<int>(), 0) << output;
+  EXPECT_LE(setpoints["received"].get<int>(), setpoints["expected"].get<int>() + 2) << output;
+  EXPECT_LE(setpoints["sequence_gaps"].get<int>(), setpoints["received"].get<int>()) << output;
+  EXPECT_GT(setpoints["period_error_us"]["p50"].get<double>(), 0.0) << output;
+  EXPECT_EQ(json["lost"], 0) << output;
+  EXPECT_EQ(processes_with_argument("--as-setpoint-monitor"), 0);
 }
 
 }  // namespace
