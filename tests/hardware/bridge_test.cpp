@@ -172,16 +172,28 @@ TEST_F(BridgeTest, PublishesJointStatesAndRefusesBadSetpointsBeforeTheDevice) {
   bad.back().acceleration()[2] = -axes[2].max_acceleration * 2.0;  // beyond the acceleration limit
   bad.push_back(setpoint(axes, 0.6));
   bad.back().position().pop_back();                     // wrong count
+  // Best effort: each is resent until it is seen. Delivery is asynchronous, so a resend may be in
+  // flight when the first copy is counted: every copy of a bad setpoint is refused, so the bridge
+  // refuses at least one per bad setpoint and at most one per write.
+  std::uint64_t bad_writes = 0;
   for (const auto& sp : bad) {
     const auto before = bridge.counters().received;
-    // Best effort: resend until this one is seen (a resend of a refused sample is refused again).
     ASSERT_TRUE(eventually([&] {
       writer.write(sp);
+      ++bad_writes;
       return bridge.counters().received > before;
     }));
   }
   ASSERT_TRUE(eventually([&] { return bridge.counters().refused >= bad.size(); }));
   EXPECT_EQ(bridge.counters().refused, bridge.counters().received);
+  EXPECT_LE(bridge.counters().refused, bad_writes);
+  // Copies still in flight land within milliseconds: wait until nothing more arrives for 100 ms.
+  ASSERT_TRUE(eventually([&] {
+    const auto seen = bridge.counters().received;
+    std::this_thread::sleep_for(100ms);
+    return bridge.counters().received == seen;
+  }));
+  const auto refused_bad = bridge.counters().refused;
   {
     std::lock_guard guard(refusals_lock);
     bool unknown = false, not_finite = false, limit = false;
@@ -208,7 +220,7 @@ TEST_F(BridgeTest, PublishesJointStatesAndRefusesBadSetpointsBeforeTheDevice) {
     std::lock_guard guard(states_lock);
     return std::abs(last_state.position()[0] - 0.25) < 1e-9;
   }));
-  EXPECT_EQ(bridge.counters().refused, bad.size());
+  EXPECT_EQ(bridge.counters().refused, refused_bad) << "a valid setpoint was refused";
 }
 
 // The setpoint publisher dies (SIGKILL) mid-ramp: within watchdog + one cycle the bridge holds,
