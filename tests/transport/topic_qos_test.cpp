@@ -50,6 +50,19 @@ TEST(ServiceQos, StreamsKeepFastDdsHeartbeatDefaults) {
   EXPECT_NEAR(seconds(reader.reliable_reader_qos().times.heartbeatResponseDelay), 0.005, 1e-9);
 }
 
+// Fast DDS 2.9's best-effort writer also sends to a same-host reader's UDP locators (every sample
+// twice); its reliable writer does not. So best-effort topics have reliable writers and
+// best-effort readers: best effort on the wire, one copy through shared memory.
+TEST(StreamQos, BestEffortTopicsHaveReliableWritersAndBestEffortReaders) {
+  for (const transport::TopicQos& topic : {transport::qos::kStream, transport::qos::kStreamReader, transport::qos::kState}) {
+    ASSERT_FALSE(topic.reliable);
+    EXPECT_EQ(transport::WriterQos(topic).reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(transport::ReaderQos(topic).reliability().kind, dds::BEST_EFFORT_RELIABILITY_QOS);
+    EXPECT_EQ(transport::WriterQos(topic).history().depth, 1);
+  }
+  EXPECT_EQ(transport::ReaderQos(transport::qos::kStatus).reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+}
+
 TEST(SessionKeys, EveryEndpointDerivesAKeyPer2To20AesBlocks) {
   const std::string name(transport::kSessionKeyBlocksProperty);
   for (const transport::TopicQos& topic : {transport::qos::kService, transport::qos::kStream, transport::qos::kStatus}) {

@@ -3,7 +3,13 @@
 #include "dockplan/transport/participant.hpp"
 #include "dockplan/transport/participant_security.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -49,12 +55,19 @@ eprosima::fastrtps::Duration_t duration(double seconds) {
 // already is skipped by Fast DDS itself (it moves to the next free port).
 class ParticipantIds {
  public:
-  int acquire() {
+  // `usable(id)` vetoes an id this process has free (see LeftByADeadListener); when every id up
+  // to `max_ids` is vetoed, the smallest free one is taken all the same.
+  int acquire(int max_ids, const std::function<bool(int)>& usable) {
     std::lock_guard lock(mutex_);
-    int id = 0;
+    int first_free = -1;
+    for (int id = 0; id < max_ids; ++id) {
+      if (used_.count(id) != 0) continue;
+      if (first_free < 0) first_free = id;
+      if (usable(id)) return take(id);
+    }
+    int id = first_free >= 0 ? first_free : max_ids;
     while (used_.count(id) != 0) ++id;
-    used_.insert(id);
-    return id;
+    return take(id);
   }
   void release(int id) {
     std::lock_guard lock(mutex_);
@@ -62,6 +75,11 @@ class ParticipantIds {
   }
 
  private:
+  int take(int id) {
+    used_.insert(id);
+    return id;
+  }
+
   std::mutex mutex_;
   std::set<int> used_;
 };
@@ -69,6 +87,31 @@ class ParticipantIds {
 ParticipantIds& participant_ids() {
   static ParticipantIds ids;
   return ids;
+}
+
+// True when /dev/shm holds the shared-memory port `port` of a listener that is gone (a killed
+// process's, or one Fast DDS left behind): its file exists and nobody holds its listener lock.
+// Fast DDS 2.9 replaces such a port with a new segment of the same name when a new participant
+// takes the number, but a sender that had the old one open keeps writing into the old segment,
+// which nobody reads: a service would never again reach a bridge restarted on the port of the
+// one that was killed (seen: a client created after a killed one got no reply at all). So the
+// factory does not hand out the participant ids of such ports while others are free.
+bool LeftByADeadListener(std::uint32_t port) {
+  const std::string path = "/dev/shm/fastrtps_port" + std::to_string(port);
+  if (!std::filesystem::exists(path)) return false;
+  const int fd = ::open((path + "_el").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return true;
+  const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;  // held by a live listener otherwise
+  if (free) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return free;
+}
+
+// The RTPS spec's unicast ports of participant `id` (metatraffic, then user data), which the
+// shared-memory transport uses as its port numbers too.
+bool PortsOfAGoneListener(int domain, int id) {
+  const std::uint32_t base = 7400 + 250 * static_cast<std::uint32_t>(domain) + 2 * static_cast<std::uint32_t>(id);
+  return LeftByADeadListener(base + 10) || LeftByADeadListener(base + 11);
 }
 
 }  // namespace
@@ -213,7 +256,10 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
     enclave_ = options.security_dir;
   }
   if (qos.wire_protocol().participant_id < 0) {
-    participant_id_ = participant_ids().acquire();
+    const bool shm = options.profile_file.empty() && options.transport == LoopbackTransport::kSharedMemory;
+    participant_id_ = participant_ids().acquire(static_cast<int>(options.max_participants_per_host), [&](int id) {
+      return !shm || !PortsOfAGoneListener(options.domain_id, id);
+    });
     qos.wire_protocol().participant_id = participant_id_;
   }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain_id), qos);

@@ -46,6 +46,14 @@ void apply(const TopicQos& topic_qos, Qos& qos) {
 dds::DataWriterQos WriterQos(const TopicQos& topic_qos) {
   dds::DataWriterQos qos;
   apply(topic_qos, qos);
+  // Best-effort topics are written by a RELIABLE writer, read by BEST_EFFORT readers (offered
+  // reliable matches requested best effort, and on the wire it is best effort: no heartbeat is
+  // owed to a best-effort reader, none is acknowledged). Why: Fast DDS 2.9's best-effort
+  // (stateless) writer does not drop a same-host reader's UDP locators as its reliable (stateful)
+  // writer does, so every sample also went out over loopback UDP and was received twice (seen:
+  // one sendto per setpoint per reader, and the bridge's UDP receive thread woken 1000 times a
+  // second at 1 kHz). A ROS 2 subscriber with the default (reliable) QoS now matches too.
+  if (!topic_qos.reliable) qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   // Replies go out at once, from the thread that wrote them (no extra hop on the latency path).
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
   if (topic_qos.heartbeat_period_s > 0.0) {

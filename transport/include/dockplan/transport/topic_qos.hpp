@@ -27,7 +27,9 @@ inline constexpr std::string_view kDockingStatus = "rt/dockplan/docking_status";
 /// The QoS a topic is written and read with. Data sharing is always off: it leaves
 /// fast_datasharing_* segments behind a killed process and gains nothing for our sample sizes.
 struct TopicQos {
-  bool reliable = true;         ///< RELIABLE, else BEST_EFFORT [true]
+  /// RELIABLE, else BEST_EFFORT [true]. A best-effort topic's writer offers RELIABLE all the
+  /// same (see WriterQos): its readers request BEST_EFFORT, so delivery is best effort.
+  bool reliable = true;
   bool transient_local = false; ///< TRANSIENT_LOCAL (late joiners get the last samples), else
                                 ///< VOLATILE [false]
   int depth = 10;               ///< KEEP_LAST depth, samples [10]
