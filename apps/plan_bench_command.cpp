@@ -87,12 +87,7 @@ class ServiceProcess {
     }
     if (pid_ <= 0) return;
     kill(pid_, SIGTERM);
-    for (int k = 0; k < 1000; ++k) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
+    ReapChild(pid_, std::chrono::seconds(10));
   }
   ServiceProcess(const ServiceProcess&) = delete;
   ServiceProcess& operator=(const ServiceProcess&) = delete;

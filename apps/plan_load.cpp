@@ -111,14 +111,9 @@ class SetpointMonitorProcess {
     if (error != 0) throw std::runtime_error("setpoint monitor: could not start it: " + std::string(std::strerror(error)));
   }
   ~SetpointMonitorProcess() {
-    ::close(to_);
+    ::close(to_);  // the child sees end of input and exits
     ::close(from_);
-    for (int k = 0; k < 500; ++k) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
+    ReapChild(pid_, std::chrono::seconds(5));
   }
   SetpointMonitorProcess(const SetpointMonitorProcess&) = delete;
   SetpointMonitorProcess& operator=(const SetpointMonitorProcess&) = delete;
@@ -231,9 +226,7 @@ int RunPlanLoad(const PlanLoadOptions& o) {
   std::vector<double> arrivals_s;
   std::uint64_t setpoint_gaps = 0;
   const auto t0 = Clock::now();
-  if (monitor) {
-    monitor->say("start");
-  }
+  if (monitor) monitor->say("start");
   const std::string load_before = load_average();
   std::atomic<bool> stop{false};
   // RSS once a second.
@@ -388,13 +381,23 @@ int RunPlanLoad(const PlanLoadOptions& o) {
   return total.lost == 0 && total.crossed == 0 ? 0 : 1;
 }
 
+void ReapChild(pid_t pid, std::chrono::milliseconds grace) {
+  const auto deadline = Clock::now() + grace;
+  while (Clock::now() < deadline) {
+    if (waitpid(pid, nullptr, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+}
+
 int RunSetpointMonitor(const PlanLoadOptions& o) {
   auto participant = with_fifo_priority(o.monitor_priority, [&] {
     return std::make_unique<transport::Participant>(transport::ForEnclave(o.dds, "bridge"), "dockplan plan-bench setpoints");
   });
   std::mutex mutex;
   std::vector<double> arrivals_s;
-  arrivals_s.reserve(static_cast<std::size_t>(std::max(1.0, o.setpoint_rate_hz) * 3600.0));
+  arrivals_s.reserve(static_cast<std::size_t>(o.setpoint_rate_hz * (o.seconds + 5.0)));
   std::uint64_t gaps = 0, last_seq = 0;
   bool recording = false;
   Clock::time_point t0;

@@ -7,6 +7,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <string>
 
 #include "dockplan/transport/participant.hpp"
@@ -42,6 +43,9 @@ struct PlanLoadOptions {
 /// Runs the load and prints its figures; 0 when no reply was lost or crossed, 1 otherwise.
 /// Throws std::invalid_argument naming the option for a bad value.
 int RunPlanLoad(const PlanLoadOptions& options);
+
+/// Waits up to `grace` for child `pid` to exit, then SIGKILLs it; either way it is reaped.
+void ReapChild(pid_t pid, std::chrono::milliseconds grace);
 
 /// The setpoint monitor child's side of RunPlanLoad (options.as_setpoint_monitor): reads
 /// rt/dockplan/joint_setpoint and answers its parent on stdin/stdout; 0 when done.

@@ -88,7 +88,22 @@ sign() {  # sign FILE.xml FILE.p7s: S/MIME signed by the permissions CA, as Fast
 # lock, which made a secured plan round trip cost 3 times a plain one under load. An unsigned
 # submessage can be forged by a participant inside the domain to delay a plan reply (a false
 # heartbeat or gap), not to change it: the reply itself stays encrypted and authenticated.
-cat >"$out/enclaves/governance.xml" <<'EOF'
+# topic_rule EXPRESSION METADATA: a topic rule; every topic is access-controlled, discovered and
+# kept alive under protection, and its data encrypted; METADATA is its submessages' protection.
+topic_rule() {
+  cat <<RULE
+        <topic_rule>
+          <topic_expression>$1</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>$2</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
+RULE
+}
+cat >"$out/enclaves/governance.xml" <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -101,24 +116,8 @@ cat >"$out/enclaves/governance.xml" <<'EOF'
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
-        <topic_rule>
-          <topic_expression>r[qr]/dockplan/plan*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>NONE</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
-        </topic_rule>
-        <topic_rule>
-          <topic_expression>*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>SIGN</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
-        </topic_rule>
+$(topic_rule 'r[qr]/dockplan/plan*' NONE)
+$(topic_rule '*' SIGN)
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>

@@ -107,11 +107,13 @@ bool LeftByADeadListener(std::uint32_t port) {
   return free;
 }
 
-// The RTPS spec's unicast ports of participant `id` (metatraffic, then user data), which the
-// shared-memory transport uses as its port numbers too.
-bool PortsOfAGoneListener(int domain, int id) {
-  const std::uint32_t base = 7400 + 250 * static_cast<std::uint32_t>(domain) + 2 * static_cast<std::uint32_t>(id);
-  return LeftByADeadListener(base + 10) || LeftByADeadListener(base + 11);
+// Participant `id`'s unicast ports (metatraffic, then user data), which the shared-memory
+// transport uses as its port numbers too.
+bool PortsOfAGoneListener(const rtps::PortParameters& ports, int domain, int id) {
+  const auto d = static_cast<uint32_t>(domain);
+  const std::uint32_t metatraffic = ports.getUnicastPort(d, static_cast<uint32_t>(id));
+  const std::uint32_t user = metatraffic - ports.offsetd1 + ports.offsetd3;
+  return LeftByADeadListener(metatraffic) || LeftByADeadListener(user);
 }
 
 }  // namespace
@@ -258,7 +260,7 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
   if (qos.wire_protocol().participant_id < 0) {
     const bool shm = options.profile_file.empty() && options.transport == LoopbackTransport::kSharedMemory;
     participant_id_ = participant_ids().acquire(static_cast<int>(options.max_participants_per_host), [&](int id) {
-      return !shm || !PortsOfAGoneListener(options.domain_id, id);
+      return !shm || !PortsOfAGoneListener(qos.wire_protocol().port, options.domain_id, id);
     });
     qos.wire_protocol().participant_id = participant_id_;
   }
