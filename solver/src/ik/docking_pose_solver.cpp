@@ -217,8 +217,8 @@ std::optional<DockingPose> DockingPoseSolver::accept(const ApproachPath& path, J
 std::optional<DockingPose> DockingPoseSolver::solve_fast(const ApproachPath& path,
                                                          const JointVector& seed) const {
   check_seed(seed, "seed");
-  JointVector start = seed;
-  const internal::DockingTarget target = prepared(path, &start);
+  const internal::DockingTarget target = target_for(path);
+  const JointVector start = seed_for(path, target, seed);
   const internal::FastSolve fast =
       internal::solve_docking_lm(chain_, target, start, reference_for(start), weights_, options_);
   if (!fast.converged) return std::nullopt;
@@ -233,8 +233,8 @@ std::optional<DockingPose> DockingPoseSolver::solve_constrained(const ApproachPa
 std::optional<DockingPose> DockingPoseSolver::constrained(const ApproachPath& path, const JointVector& seed,
                                                           bool* ipopt_error) const {
   check_seed(seed, "seed");
-  JointVector start = seed;
-  const internal::DockingTarget target = prepared(path, &start);
+  const internal::DockingTarget target = target_for(path);
+  const JointVector start = seed_for(path, target, seed);
   const JointVector reference = reference_for(start);
   const internal::ConstrainedSolve solved =
       internal::solve_docking_ipopt(chain_, clearance_, target, start, reference, weights_, options_);
@@ -264,7 +264,7 @@ std::optional<DockingPose> DockingPoseSolver::solve_one(const ApproachPath& path
   return std::nullopt;
 }
 
-internal::DockingTarget DockingPoseSolver::prepared(const ApproachPath& path, JointVector* seed) const {
+internal::DockingTarget DockingPoseSolver::target_for(const ApproachPath& path) const {
   internal::DockingTarget target = internal::DockingTarget::Of(path, options_);
   // On a planar arm the turning joint alone decides whether the arm's plane holds the path; the
   // rows that say so are dependent at every docking pose, so LM from a seed turned elsewhere
@@ -273,11 +273,17 @@ internal::DockingTarget DockingPoseSolver::prepared(const ApproachPath& path, Jo
   if (!docks_in_plane_only() || !(plane_distance(path) <= options_.tolerance)) return target;
   const std::optional<Eigen::Vector3d> normal = structure_->path_plane_normal(path);
   if (!normal) return target;
-  structure_->align(chain_, path, seed);
   target.held_joint = structure_->turning_joint;
   target.plane_normal = *normal;
   target.idle_joints = 1 + static_cast<int>(structure_->free_joints.size());
   return target;
+}
+
+JointVector DockingPoseSolver::seed_for(const ApproachPath& path, const internal::DockingTarget& target,
+                                        const JointVector& seed) const {
+  JointVector start = seed;
+  if (target.held_joint >= 0) structure_->align(chain_, path, &start);
+  return start;
 }
 
 void DockingPoseSolver::add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const {
@@ -303,12 +309,12 @@ PathPoses DockingPoseSolver::solve_all(const ApproachPath& path,
     out.reason = geometry;
     return out;
   }
+  const internal::DockingTarget target = target_for(path);
   NoPoseReason why = NoPoseReason::kNotFound;
   std::vector<JointVector> retry;  // seeds whose LM solution broke a limit or the clearance
   const auto try_seed = [&](const JointVector& seed) {
     check_seed(seed, "warm start");
-    JointVector start = seed;
-    const internal::DockingTarget target = prepared(path, &start);
+    const JointVector start = seed_for(path, target, seed);
     const internal::FastSolve fast =
         internal::solve_docking_lm(chain_, target, start, reference_for(start), weights_, options_);
     if (!fast.converged) return;

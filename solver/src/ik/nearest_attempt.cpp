@@ -45,9 +45,9 @@ NearestAttempt DockingPoseSolver::nearest_attempt(const ApproachPath& path) cons
   const Eigen::Vector3d& d = path.direction().d();
   best.path_distance_m = (r - d * d.dot(r)).norm();
   double best_error = std::numeric_limits<double>::infinity();
+  const internal::DockingTarget held = target_for(path);
   for (const JointVector& seed : seeds_) {
-    JointVector start = seed;
-    const internal::DockingTarget held = prepared(path, &start);
+    const JointVector start = seed_for(path, held, seed);
     const internal::FastSolve fast =
         internal::solve_docking_lm(chain_, held, start, reference_for(start), weights_, options_);
     JointVector q = fast.q;

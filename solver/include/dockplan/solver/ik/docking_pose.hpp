@@ -164,9 +164,12 @@ class DockingPoseSolver {
   std::optional<DockingPose> constrained(const ApproachPath& path, const JointVector& seed,
                                          bool* ipopt_error) const;
   void add_distinct(std::vector<DockingPose>* poses, DockingPose pose) const;
-  // The docking conditions of path for a solve from *seed; on a planar arm and a path in its
-  // plane, *seed turned to that plane and its turning joint held there.
-  internal::DockingTarget prepared(const ApproachPath& path, JointVector* seed) const;
+  // The docking conditions of path; on a planar arm and a path in its plane, with the turning
+  // joint held (the seed_for of each seed turns it to that plane).
+  internal::DockingTarget target_for(const ApproachPath& path) const;
+  // seed, with a held turning joint turned to the path's plane (else seed itself).
+  JointVector seed_for(const ApproachPath& path, const internal::DockingTarget& target,
+                       const JointVector& seed) const;
 
   const KinematicChain& chain_;
   const ClearanceModel* clearance_;
